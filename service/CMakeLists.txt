@@ -1,0 +1,2 @@
+# The service layers: nav <- adjust <- worker <- geotrajd; recorder uses storage.
+add_subdirectory(nav)

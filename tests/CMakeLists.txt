@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unpacked reference data (../shared/data) is found through this path.
+set(GEOTRAJ_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "geotraj shared reference data")
+
+function(geotraj_test name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE GEOTRAJ_SHARED_DATA="${GEOTRAJ_SHARED_DATA}")
+    geotraj_target_settings(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+geotraj_test(lcmtypes_test lcmtypes/roundtrip_test.cpp)
+target_link_libraries(lcmtypes_test PRIVATE geotraj_lcmtypes)
+
+add_subdirectory(nav)
+add_subdirectory(bench)
