@@ -17,8 +17,6 @@ Eigen::Matrix<double, 6, 1> g_regressors(const Eigen::Vector3d &a) {
     return r;
 }
 
-bool has_g_sens(const ImuErrors &e) { return !e.gyro_g_sens.isZero(0.0); }
-
 } // namespace
 
 int imu_error_count(ImuErrorSet set) {
@@ -115,7 +113,7 @@ ImuSample apply_imu_errors(const ImuSample &truth, const ImuErrors &e) {
     raw.dvel_b = truth.dvel_b + e.accel_scale.cwiseProduct(truth.dvel_b) + e.accel_bias_mps2 * dt;
     // eq. 16-17 integrated over dt: delta w = D0 + c(a) + kappa_G w
     Eigen::Vector3d drift = e.gyro_bias_radps;
-    if (has_g_sens(e) && dt > 0.0) {
+    if (dt > 0.0) {
         drift += e.gyro_g_sens * g_regressors(truth.dvel_b / dt);
     }
     raw.dtheta_b = truth.dtheta_b + e.gyro_scale.cwiseProduct(truth.dtheta_b) + drift * dt;
@@ -127,7 +125,7 @@ ImuSample remove_imu_errors(const ImuSample &raw, const ImuErrors &e) {
     const double dt = raw.dt_s;
     out.dvel_b = (raw.dvel_b - e.accel_bias_mps2 * dt).cwiseQuotient(Eigen::Vector3d::Ones() + e.accel_scale);
     Eigen::Vector3d drift = e.gyro_bias_radps;
-    if (has_g_sens(e) && dt > 0.0) {
+    if (dt > 0.0) {
         // the g-sensitive drift depends on the true specific force, recovered just above
         drift += e.gyro_g_sens * g_regressors(out.dvel_b / dt);
     }

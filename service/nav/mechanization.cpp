@@ -12,93 +12,111 @@ namespace {
 
 // Earth quantities at one position and velocity, computed with one sin/cos of latitude.
 struct EarthTerms {
-    double M_plus_h;            // M + h, m
-    double N_plus_h;            // N + h, m
+    double M_plus_h; // M + h, m
+    double N_plus_h; // N + h, m
     double cos_lat;
-    Eigen::Vector3d w_ie_n;     // earth rate in n, rad/s (Groves eq. 5.41)
-    Eigen::Vector3d w_en_n;     // transport rate in n, rad/s (Groves eq. 5.44)
-    Eigen::Vector3d gamma_n;    // normal gravity (0, 0, gamma), m/s^2 (TR8350.2 eq. 4-1, 4-3)
+    Eigen::Vector3d w_ie_n;  // earth rate in n, rad/s (Groves eq. 5.41)
+    Eigen::Vector3d w_en_n;  // transport rate in n, rad/s (Groves eq. 5.44)
+    Eigen::Vector3d gamma_n; // normal gravity (0, 0, gamma), m/s^2 (TR8350.2 eq. 4-1, 4-3)
 };
 
 EarthTerms earth_terms(double lat, double h, const Eigen::Vector3d &vel_n) {
     const double sl = std::sin(lat), cl = std::cos(lat);
     const double s2 = sl * sl;
     const double w2 = 1.0 - wgs84::kE2 * s2;
-    const double w = std::sqrt(w2);
+    const double inv_w = 1.0 / std::sqrt(w2);
     EarthTerms t;
-    const double N = wgs84::kA / w;                       // Groves eq. 2.106
-    const double M = N * (1.0 - wgs84::kE2) / w2;         // Groves eq. 2.105
+    const double N = wgs84::kA * inv_w;                      // Groves eq. 2.106
+    const double M = N * (1.0 - wgs84::kE2) * inv_w * inv_w; // Groves eq. 2.105
     t.M_plus_h = M + h;
     t.N_plus_h = N + h;
     t.cos_lat = cl;
+    const double inv_Nh = 1.0 / t.N_plus_h;
     t.w_ie_n = {wgs84::kOmegaIe * cl, 0.0, -wgs84::kOmegaIe * sl};
-    t.w_en_n = {vel_n.y() / t.N_plus_h, -vel_n.x() / t.M_plus_h, -vel_n.y() * sl / (cl * t.N_plus_h)};
-    const double gamma0 = wgs84::kGammaE * (1.0 + wgs84::kSomiglianaK * s2) / w;
-    const double gamma =
-        gamma0 * (1.0 - 2.0 / wgs84::kA * (1.0 + wgs84::kF + wgs84::kM - 2.0 * wgs84::kF * s2) * h +
-                  3.0 * h * h / (wgs84::kA * wgs84::kA));
+    t.w_en_n = {vel_n.y() * inv_Nh, -vel_n.x() / t.M_plus_h, -vel_n.y() * inv_Nh * sl / cl};
+    const double gamma0 = wgs84::kGammaE * (1.0 + wgs84::kSomiglianaK * s2) * inv_w;
+    const double gamma = gamma0 * (1.0 - 2.0 / wgs84::kA * (1.0 + wgs84::kF + wgs84::kM - 2.0 * wgs84::kF * s2) * h +
+                                   3.0 * h * h / (wgs84::kA * wgs84::kA));
     t.gamma_n = {0.0, 0.0, gamma};
     return t;
 }
 
-// Attitude update shared by both schemes (Groves eq. 5.73-5.76 in quaternion form;
-// Titterton & Weston eq. 11.32): q_bn(k) = q(-zeta) * q_bn(k-1) * q(dtheta + coning),
-// coning = dtheta_(k-1) x dtheta_k / 12 (two-sample, Savage 1998 eq. 7.1.1.1-1).
-Eigen::Quaterniond attitude_update(const Eigen::Quaterniond &q_bn, const Eigen::Vector3d &dtheta_b,
-                                   const Eigen::Vector3d &prev_dtheta_b, const Eigen::Vector3d &zeta_n) {
-    const Eigen::Vector3d phi_b = dtheta_b + prev_dtheta_b.cross(dtheta_b) / 12.0;
-    Eigen::Quaterniond q = rotvec_to_quat(-zeta_n) * q_bn * rotvec_to_quat(phi_b);
-    q.normalize();
+// The part of a two-sample step that depends only on the body-frame increments (this
+// sample's and the previous one's), not on the navigation state: copies of the state with
+// the same sensor errors share it in mechanize_lockstep.
+struct BodyIncrement {
+    Eigen::Quaterniond q_bb; // rotation of the body over the interval, b(k) -> b(k-1)
+    Eigen::Vector3d v_total; // u + 1/2 dth x u + 1/6 dth x (dth x u) + scul
+    Eigen::Vector3d v_zeta;  // 1/2 u + 1/3 dth x u  (multiplied by the n-frame rotation)
+};
+
+// Coning: phi = dth_k + dth_(k-1) x dth_k / 12 (two-sample, Savage 1998 eq. 7.1.1.1-1;
+// Titterton & Weston eq. 11.27). Velocity-increment rotation and sculling (Savage 1998
+// eq. 7.2.2.2-13; Titterton & Weston eq. 11.38), kept to second order in the body and n-frame
+// rotations so that a stationary IMU stays put over hours:
+//   dv_f = C0 v_total - zeta x (C0 v_zeta),   C0 = C_bn(k-1), u = dvel_k,
+//   scul = (dth_(k-1) x u + dvel_(k-1) x dth_k) / 12;
+// the omitted 1/6 zeta x (zeta x C0 u) is below 1e-11 m/s^2.
+BodyIncrement body_increment(const ImuSample &in, const Eigen::Vector3d &prev_dtheta_b,
+                             const Eigen::Vector3d &prev_dvel_b) {
+    const Eigen::Vector3d &u = in.dvel_b;
+    const Eigen::Vector3d &dth = in.dtheta_b;
+    const Eigen::Vector3d w1 = dth.cross(u);
+    const Eigen::Vector3d scul = (prev_dtheta_b.cross(u) + prev_dvel_b.cross(dth)) / 12.0;
+    BodyIncrement b;
+    b.q_bb = rotvec_to_quat(dth + prev_dtheta_b.cross(dth) / 12.0);
+    b.v_total = u + 0.5 * w1 + dth.cross(w1) / 6.0 + scul;
+    b.v_zeta = 0.5 * u + w1 / 3.0;
+    return b;
+}
+
+// Attitude update (Groves eq. 5.73-5.76 in quaternion form; Titterton & Weston eq. 11.32):
+// q_bn(k) = q(-zeta) * q_bn(k-1) * q_bb, zeta = (w_ie + w_en) dt the n-frame rotation.
+Eigen::Quaterniond attitude_update(const Eigen::Quaterniond &q_bn, const Eigen::Quaterniond &q_bb,
+                                   const Eigen::Vector3d &zeta_n) {
+    Eigen::Quaterniond q = rotvec_to_quat(-zeta_n) * q_bn * q_bb;
+    // Renormalize to first order, q / |q| ~ q (3 - |q|^2) / 2: the products of unit
+    // quaternions leave |q| - 1 at rounding level, where this is exact to 1e-32.
+    q.coeffs() *= 0.5 * (3.0 - q.squaredNorm());
     return q;
 }
 
-// Two-sample mechanization step.
-void step_two_sample(InsState &s, const ImuSample &in) {
+// Two-sample mechanization step with the body increment already formed.
+void step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b) {
     const double dt = in.dt_s;
     const NavState &x0 = s.nav;
 
-    // Midpoint of the interval: velocity extrapolated from the last two states, position
-    // advanced by half a step with it (midpoint rule, Groves §5.5.3).
+    // Midpoint of the interval, extrapolated from the last two states (midpoint rule,
+    // Groves §5.5.3); on the very first sample the state itself stands for the midpoint.
     Eigen::Vector3d vel_mid = x0.vel_n;
+    double lat_mid = x0.pos.lat_rad;
+    double h_mid = x0.pos.h_m;
     if (s.samples > 0) {
         vel_mid += 0.5 * (x0.vel_n - s.nav_prev.vel_n);
+        lat_mid += 0.5 * (x0.pos.lat_rad - s.nav_prev.pos.lat_rad);
+        h_mid += 0.5 * (x0.pos.h_m - s.nav_prev.pos.h_m);
     }
-    const EarthTerms t0 = earth_terms(x0.pos.lat_rad, x0.pos.h_m, x0.vel_n);
-    const double h_mid = x0.pos.h_m - 0.5 * dt * vel_mid.z();
-    const double lat_mid = x0.pos.lat_rad + 0.5 * dt * vel_mid.x() / t0.M_plus_h;
     const EarthTerms tm = earth_terms(lat_mid, h_mid, vel_mid);
 
     // Rotation of the n-frame over the interval, zeta = (w_ie + w_en) dt (Groves eq. 5.74).
     const Eigen::Vector3d zeta = (tm.w_ie_n + tm.w_en_n) * dt;
 
-    // Velocity: specific-force increment transformed to n with rotation and sculling
-    // corrections (Savage 1998 eq. 7.2.2.2-13; Titterton & Weston eq. 11.38), to second order in
-    // the body and n-frame rotations over the interval:
-    //   dv_f = C0 (u + 1/2 dth x u + 1/6 dth x (dth x u) + scul) - zeta x (1/2 C0 u + 1/3 C0 (dth x u))
-    //          + 1/6 zeta x (zeta x C0 u),   C0 = C_bn(k-1), u = dvel_k
-    //   scul = (dth_(k-1) x u + dvel_(k-1) x dth_k) / 12   (two-sample sculling)
+    // Specific-force velocity increment in n (see body_increment), then gravity and
+    // Coriolis at the midpoint (the paper's eq. 2b).
     const Eigen::Matrix3d C0 = x0.q_bn.toRotationMatrix();
-    const Eigen::Vector3d &u = in.dvel_b;
-    const Eigen::Vector3d &dth = in.dtheta_b;
-    const Eigen::Vector3d w1 = dth.cross(u);
-    const Eigen::Vector3d scul = (s.prev_dtheta_b.cross(u) + s.prev_dvel_b.cross(dth)) / 12.0;
-    const Eigen::Vector3d p = C0 * u;
-    const Eigen::Vector3d r = C0 * w1;
-    const Eigen::Vector3d body_terms = C0 * (0.5 * w1 + dth.cross(w1) / 6.0 + scul);
-    const Eigen::Vector3d dv_f = p + body_terms - zeta.cross(0.5 * p + r / 3.0) + zeta.cross(zeta.cross(p)) / 6.0;
-    // Gravity and Coriolis at the midpoint (the paper's eq. 2b).
+    const Eigen::Vector3d dv_f = C0 * b.v_total - zeta.cross(C0 * b.v_zeta);
     const Eigen::Vector3d dv_g = (tm.gamma_n - (2.0 * tm.w_ie_n + tm.w_en_n).cross(vel_mid)) * dt;
 
     NavState x1;
     x1.utime = in.utime;
     x1.vel_n = x0.vel_n + dv_f + dv_g;
-    x1.q_bn = attitude_update(x0.q_bn, dth, s.prev_dtheta_b, zeta);
+    x1.q_bn = attitude_update(x0.q_bn, b.q_bb, zeta);
 
     // Position by the trapezoid of the velocities (the paper's eq. 2a, midpoint rule).
     const Eigen::Vector3d v_avg = 0.5 * (x0.vel_n + x1.vel_n);
     x1.pos.h_m = x0.pos.h_m - v_avg.z() * dt;
     x1.pos.lat_rad = x0.pos.lat_rad + v_avg.x() * dt / tm.M_plus_h;
-    x1.pos.lon_rad = x0.pos.lon_rad + v_avg.y() * dt / (tm.N_plus_h * std::cos(lat_mid));
+    x1.pos.lon_rad = x0.pos.lon_rad + v_avg.y() * dt / (tm.N_plus_h * tm.cos_lat);
 
     s.nav_prev = x0;
     s.nav = x1;
@@ -106,8 +124,8 @@ void step_two_sample(InsState &s, const ImuSample &in) {
 
 // The paper's eq. (5)-(6): from x_(i-2) = s.nav_prev and x_(i-1) = s.nav to x_i.
 void step_paper(InsState &s, const ImuSample &in) {
-    const NavState &xm2 = s.nav_prev; // i-2
-    const NavState &xm1 = s.nav;      // i-1
+    const NavState &xm2 = s.nav_prev;                                    // i-2
+    const NavState &xm1 = s.nav;                                         // i-1
     const double dt2 = static_cast<double>(in.utime - xm2.utime) * 1e-6; // t_i - t_(i-2)
     const EarthTerms tm2 = earth_terms(xm2.pos.lat_rad, xm2.pos.h_m, xm2.vel_n);
     const EarthTerms tm1 = earth_terms(xm1.pos.lat_rad, xm1.pos.h_m, xm1.vel_n);
@@ -116,14 +134,13 @@ void step_paper(InsState &s, const ImuSample &in) {
     xi.utime = in.utime;
     // Attitude over the last interval, n-frame rotation from the earth terms at i-1.
     const Eigen::Vector3d zeta = (tm1.w_ie_n + tm1.w_en_n) * in.dt_s;
-    xi.q_bn = attitude_update(xm1.q_bn, in.dtheta_b, s.prev_dtheta_b, zeta);
+    xi.q_bn = attitude_update(xm1.q_bn, rotvec_to_quat(in.dtheta_b + s.prev_dtheta_b.cross(in.dtheta_b) / 12.0), zeta);
 
     // eq. (5): Simpson's rule on C_b^n f^b over (t_(i-2), t_i]
     const Eigen::Vector3d &dv1 = s.prev_dvel_b; // Delta v_(i-1)
     const Eigen::Vector3d &dv2 = in.dvel_b;     // Delta v_i
-    const Eigen::Vector3d simpson = (xm2.q_bn * (3.0 * dv1 - dv2) + 4.0 * (xm1.q_bn * (dv1 + dv2)) +
-                                     xi.q_bn * (3.0 * dv2 - dv1)) /
-                                    6.0;
+    const Eigen::Vector3d simpson =
+        (xm2.q_bn * (3.0 * dv1 - dv2) + 4.0 * (xm1.q_bn * (dv1 + dv2)) + xi.q_bn * (3.0 * dv2 - dv1)) / 6.0;
     const Eigen::Vector3d f_m2 = tm2.gamma_n - (2.0 * tm2.w_ie_n + tm2.w_en_n).cross(xm2.vel_n);
     xi.vel_n = xm2.vel_n + simpson + f_m2 * dt2;
 
@@ -136,19 +153,36 @@ void step_paper(InsState &s, const ImuSample &in) {
     s.nav = xi;
 }
 
-void advance(InsState &s, const ImuSample &corrected, Scheme scheme) {
-    if (!(corrected.dt_s > 0.0)) {
+void check_interval(const ImuSample &sample) {
+    if (!(sample.dt_s > 0.0)) {
         throw std::invalid_argument("mechanize: IMU sample interval must be positive");
     }
+}
+
+// Remembers the sample's increments for the next step's coning and sculling terms.
+void finish(InsState &s, const ImuSample &corrected) {
+    s.prev_dtheta_b = corrected.dtheta_b;
+    s.prev_dvel_b = corrected.dvel_b;
+    ++s.samples;
+}
+
+void advance(InsState &s, const ImuSample &corrected, Scheme scheme) {
+    check_interval(corrected);
     // The paper's two-step scheme needs x_(i-2): its first step is a two-sample step.
     if (scheme == Scheme::PaperSimpson && s.samples > 0) {
         step_paper(s, corrected);
     } else {
-        step_two_sample(s, corrected);
+        step_two_sample(s, corrected, body_increment(corrected, s.prev_dtheta_b, s.prev_dvel_b));
     }
-    s.prev_dtheta_b = corrected.dtheta_b;
-    s.prev_dvel_b = corrected.dvel_b;
-    ++s.samples;
+    finish(s, corrected);
+}
+
+// True when two copies see the same corrected increments now and had the same before,
+// so they can share one BodyIncrement.
+bool same_body_input(const InsState &a, const ImuErrors &ea, const InsState &b, const ImuErrors &eb) {
+    return a.samples == b.samples && a.prev_dtheta_b == b.prev_dtheta_b && a.prev_dvel_b == b.prev_dvel_b &&
+           ea.accel_bias_mps2 == eb.accel_bias_mps2 && ea.gyro_bias_radps == eb.gyro_bias_radps &&
+           ea.accel_scale == eb.accel_scale && ea.gyro_scale == eb.gyro_scale && ea.gyro_g_sens == eb.gyro_g_sens;
 }
 
 } // namespace
@@ -172,8 +206,25 @@ void mechanize_lockstep(std::span<InsState> states, std::span<const ImuErrors> e
     if (states.size() != errors.size()) {
         throw std::invalid_argument("mechanize_lockstep: one ImuErrors per state is required");
     }
+    check_interval(raw);
+    if (scheme != Scheme::TwoSample) {
+        for (std::size_t k = 0; k < states.size(); ++k) {
+            advance(states[k], remove_imu_errors(raw, errors[k]), scheme);
+        }
+        return;
+    }
+    // Copies with the same errors as their predecessor (e.g. the initial-value perturbations
+    // of the design matrix) reuse its corrected sample and body increment.
+    ImuSample corrected;
+    BodyIncrement body;
     for (std::size_t k = 0; k < states.size(); ++k) {
-        advance(states[k], remove_imu_errors(raw, errors[k]), scheme);
+        InsState &s = states[k];
+        if (k == 0 || !same_body_input(s, errors[k], states[k - 1], errors[k - 1])) {
+            corrected = remove_imu_errors(raw, errors[k]);
+            body = body_increment(corrected, s.prev_dtheta_b, s.prev_dvel_b);
+        }
+        step_two_sample(s, corrected, body);
+        finish(s, corrected);
     }
 }
 

@@ -33,11 +33,11 @@ enum class Scheme { TwoSample, PaperSimpson };
 // A navigation state together with the memory the schemes need from earlier samples.
 // Start one with ins_start(); advance it only with the functions below.
 struct InsState {
-    NavState nav;                                             // state at the end of the last sample
-    NavState nav_prev;                                        // state one sample earlier (PaperSimpson, extrapolation)
-    Eigen::Vector3d prev_dtheta_b = Eigen::Vector3d::Zero();  // last corrected increments (coning, sculling)
+    NavState nav;                                            // state at the end of the last sample
+    NavState nav_prev;                                       // state one sample earlier (PaperSimpson, extrapolation)
+    Eigen::Vector3d prev_dtheta_b = Eigen::Vector3d::Zero(); // last corrected increments (coning, sculling)
     Eigen::Vector3d prev_dvel_b = Eigen::Vector3d::Zero();
-    int samples = 0;                                          // samples integrated so far
+    int samples = 0; // samples integrated so far
 };
 
 InsState ins_start(const NavState &initial);

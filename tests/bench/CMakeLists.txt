@@ -1,2 +1,6 @@
 # Benchmarks print figures; they are built with the tests but not run by ctest.
 find_package(benchmark REQUIRED)
+
+add_executable(mechanization_bench mechanization_bench.cpp)
+target_link_libraries(mechanization_bench PRIVATE geotraj_nav benchmark::benchmark)
+geotraj_target_settings(mechanization_bench)

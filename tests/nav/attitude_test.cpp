@@ -12,9 +12,7 @@ using geotraj::nav::Euler;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Angle of the rotation between two quaternions, rad.
-double angle_between(const Eigen::Quaterniond &a, const Eigen::Quaterniond &b) {
-    return a.angularDistance(b);
-}
+double angle_between(const Eigen::Quaterniond &a, const Eigen::Quaterniond &b) { return a.angularDistance(b); }
 
 TEST(Attitude, ElementaryRotationsAreClosedForms) {
     // yaw 90 deg: body x (forward) points east
