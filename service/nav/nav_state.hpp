@@ -11,10 +11,10 @@
 namespace geotraj::nav {
 
 struct NavState {
-    int64_t utime = 0;                                         // µs, GPS time scale
-    Geodetic pos;                                              // WGS84 latitude, longitude (rad), height (m)
-    Eigen::Vector3d vel_n = Eigen::Vector3d::Zero();           // velocity w.r.t. earth, NED, m/s
-    Eigen::Quaterniond q_bn = Eigen::Quaterniond::Identity();  // attitude, body FRD -> NED
+    int64_t utime = 0;                                        // µs, GPS time scale
+    Geodetic pos;                                             // WGS84 latitude, longitude (rad), height (m)
+    Eigen::Vector3d vel_n = Eigen::Vector3d::Zero();          // velocity w.r.t. earth, NED, m/s
+    Eigen::Quaterniond q_bn = Eigen::Quaterniond::Identity(); // attitude, body FRD -> NED
 };
 
 } // namespace geotraj::nav
