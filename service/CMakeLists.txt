@@ -1,2 +1,3 @@
 # The service layers: nav <- adjust <- worker <- geotrajd; recorder uses storage.
 add_subdirectory(nav)
+add_subdirectory(adjust)

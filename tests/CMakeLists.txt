@@ -17,3 +17,4 @@ target_link_libraries(lcmtypes_test PRIVATE geotraj_lcmtypes)
 
 add_subdirectory(nav)
 add_subdirectory(bench)
+add_subdirectory(adjust)

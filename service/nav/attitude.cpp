@@ -58,9 +58,10 @@ Eigen::Vector3d quat_to_rotvec(const Eigen::Quaterniond &q_in) {
     // Choose the representative with w >= 0 so the angle is in [0, pi].
     const Eigen::Quaterniond q = q_in.w() < 0.0 ? Eigen::Quaterniond(-q_in.coeffs()) : q_in;
     const double s = q.vec().norm();
-    if (s < 1e-8) {
-        // angle = 2 atan2(s, w) ~ 2 s / w for small s
-        return (2.0 / q.w()) * q.vec();
+    if (s < 1e-3) {
+        // angle = 2 atan(x), x = s / w: the series 2 (x - x^3/3 + x^5/5) is exact to 1e-18 here
+        const double x2 = s * s / (q.w() * q.w());
+        return (2.0 / q.w()) * (1.0 - x2 / 3.0 + x2 * x2 / 5.0) * q.vec();
     }
     const double angle = 2.0 * std::atan2(s, q.w());
     return (angle / s) * q.vec();

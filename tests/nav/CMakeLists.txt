@@ -16,3 +16,6 @@ target_link_libraries(nav_mechanization_test PRIVATE geotraj_nav)
 
 geotraj_test(nav_simulator_test simulator_test.cpp)
 target_link_libraries(nav_simulator_test PRIVATE geotraj_nav)
+
+geotraj_test(nav_mechanization_flight_test mechanization_flight_test.cpp)
+target_link_libraries(nav_mechanization_flight_test PRIVATE geotraj_nav)

@@ -1,0 +1,16 @@
+# The least-squares GPS/INS integration: uses nav and Eigen only, no I/O.
+add_library(geotraj_adjust
+    adjust_config.cpp
+    adjustment.cpp
+    alignment.cpp
+    arc_pass.cpp
+    arcs.cpp
+    input_check.cpp
+    normal_system.cpp
+    process_noise.cpp
+    statistics.cpp
+    unknowns.cpp
+)
+target_include_directories(geotraj_adjust PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(geotraj_adjust PUBLIC geotraj_nav Threads::Threads)
+geotraj_target_settings(geotraj_adjust)

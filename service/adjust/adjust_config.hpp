@@ -1,0 +1,93 @@
+// The settings of one least-squares GPS/INS adjustment. One flat set of keys serves the
+// YAML config (section `engine:`), the per-mission settings of mission_t and the client's
+// `--set key=value` overrides; apply_setting() is the only parser of their values.
+#pragma once
+
+#include "service/nav/imu_errors.hpp"
+#include "service/nav/mechanization.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace geotraj::adjust {
+
+struct AdjustConfig {
+    // Which IMU sensor errors are unknowns (paper §4): none | bias | bias+scale | full.
+    nav::ImuErrorSet sensor_errors = nav::ImuErrorSet::BiasScale;
+    nav::Scheme scheme = nav::Scheme::TwoSample;
+
+    // Antenna phase centre minus IMU centre in the body frame FRD, m; estimated as three
+    // more unknowns when estimate_lever_arm is set (then lever_arm_m is the initial value).
+    Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();
+    bool estimate_lever_arm = false;
+
+    // Arc length, s; 0 means one arc over the whole mission (the paper's formulation).
+    double arc_length_s = 60.0;
+
+    // IMU noise densities for the continuity weights between arcs (and the within-arc std):
+    // angle random walk rad/sqrt(s), velocity random walk m/s/sqrt(s), bias instability
+    // (gyro rad/s, accel m/s^2) with its correlation time, s.
+    double arw_rad_per_sqrt_s = 8.7266e-7;   // 0.003 deg/sqrt(h)
+    double vrw_mps_per_sqrt_s = 5.0e-4;      // 0.03 m/s/sqrt(h)
+    double gyro_bias_instability_radps = 1.309e-7; // 0.027 deg/h
+    double accel_bias_instability_mps2 = 1.5e-4;   // 15 mGal
+    double bias_correlation_time_s = 14400.0;
+
+    // A-priori standard deviations of the sensor errors about zero (and of the estimated lever
+    // arm about lever_arm_m): weak constraints that keep parameters the flight does not excite
+    // (e.g. the scale factor of an axis that never senses a force) at sensible values instead
+    // of letting them wander; they barely touch well-observed ones.
+    double accel_bias_prior_mps2 = 0.05;  // 5000 mGal
+    double gyro_bias_prior_radps = 5e-4;  // 100 deg/h
+    double scale_prior = 0.01;            // 10000 ppm
+    double g_sens_prior = 1e-4;           // rad/s per m/s^2
+    double lever_arm_prior_m = 2.0;
+
+    // DGPS: multiply the given std by this factor; velocities used as observations if present.
+    double dgps_std_scale = 1.0;
+    bool use_dgps_velocity = true;
+
+    // Quality control: significance of the global test and of the w-test for outliers,
+    // and the maximum number of rejection rounds (0 disables rejection).
+    double global_test_alpha = 0.05;
+    double outlier_alpha = 0.001;
+    int max_rejection_rounds = 10;
+
+    // Gauss-Newton / Levenberg-Marquardt iterations.
+    int max_iterations = 20;
+    // Converged when every correction is below this fraction of its standard deviation.
+    double convergence_tolerance = 1e-3;
+
+    // Output rate of the trajectory, Hz; 0 = every IMU sample.
+    double output_rate_hz = 0.0;
+
+    // Input limits: IMU gaps longer than this are an error, shorter ones are bridged, s.
+    double max_imu_gap_s = 1.0;
+
+    // Added to the heading of every arc's initial values, rad: for convergence studies (how
+    // far off the initial heading may be); 0 in production.
+    double initial_heading_offset_rad = 0.0;
+    // When the initial values (sensor errors held at zero) still fit the DGPS badly, retry
+    // with the initial headings turned by 90, 180 and 270 deg and keep the best start.
+    bool heading_search = true;
+
+    // Worker threads for the arcs (0 = hardware concurrency).
+    int threads = 0;
+};
+
+// Sets one key (e.g. "arc_length_s", "lever_arm_m" = "0.1,-0.2,-1.0", "sensor_errors" = "bias")
+// from its text. Throws std::invalid_argument naming the key and saying what is wrong.
+void apply_setting(AdjustConfig &config, std::string_view key, std::string_view value);
+
+// All keys apply_setting accepts, for help texts and error messages.
+std::vector<std::string> setting_keys();
+
+// Throws std::invalid_argument when values are out of range (negative arc length, ...).
+void validate(const AdjustConfig &config);
+
+std::string to_string(nav::ImuErrorSet set);
+
+} // namespace geotraj::adjust

@@ -1,0 +1,573 @@
+#include "service/adjust/adjustment.hpp"
+
+#include "service/adjust/adjust_error.hpp"
+#include "service/adjust/alignment.hpp"
+#include "service/adjust/arc_pass.hpp"
+#include "service/adjust/arcs.hpp"
+#include "service/adjust/input_check.hpp"
+#include "service/adjust/normal_system.hpp"
+#include "service/adjust/statistics.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <thread>
+
+namespace geotraj::adjust {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// v'Pv per degree of freedom above which stage 1 is taken to have found a wrong heading:
+// a right start with the sensor errors still at zero fits within a factor of ~10-100 of the
+// noise even for a tactical MEMS IMU; a wrong heading misses by kilometres in the turns.
+constexpr double kPoorFit = 1e4;
+// Iterations allowed to stage 1 (per start); it only has to get the initial values close.
+constexpr int kStage1Iterations = 8;
+
+// The state with its attitude turned about the local vertical (down) by angle_rad.
+nav::NavState rotate_heading(const nav::NavState &x, double angle_rad) {
+    nav::NavState y = x;
+    y.q_bn = (Eigen::Quaterniond(Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitZ())) * x.q_bn).normalized();
+    return y;
+}
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Everything one iteration knows at the current estimate.
+struct Linearized {
+    std::vector<ArcLinearization> arcs;
+    NormalSystem system;
+    double ltpl = 0.0; // l^T P l at the estimate = v^T P v of the current solution
+    int64_t observations = 0;
+};
+
+// Runs fn(k) for every arc, spread over the worker threads; rethrows the first failure.
+template <typename Fn> void for_each_arc(int arcs, int threads, Fn fn) {
+    const int n = std::max(1, std::min(threads, arcs));
+    if (n == 1) {
+        for (int k = 0; k < arcs; ++k) {
+            fn(k);
+        }
+        return;
+    }
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
+    std::vector<std::thread> pool;
+    for (int t = 0; t < n; ++t) {
+        pool.emplace_back([&, t] {
+            try {
+                for (int k = t; k < arcs; k += n) {
+                    fn(k);
+                }
+            } catch (...) {
+                errors[static_cast<std::size_t>(t)] = std::current_exception();
+            }
+        });
+    }
+    for (auto &th : pool) {
+        th.join();
+    }
+    for (auto &e : errors) {
+        if (e) {
+            std::rethrow_exception(e);
+        }
+    }
+}
+
+class Adjuster {
+public:
+    Adjuster(const PreparedInput &input, const AdjustConfig &config, std::vector<Arc> arcs, const ProgressLog &log)
+        : input_(input), config_(config), arcs_(std::move(arcs)), log_(log),
+          rejected_(input.dgps.size(), 0) {
+        layout_.arcs = static_cast<int>(arcs_.size());
+        layout_.sensor_errors = nav::imu_error_count(config.sensor_errors);
+        layout_.lever_arm = config.estimate_lever_arm;
+        threads_ = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    }
+
+    const UnknownLayout &layout() const { return layout_; }
+    std::vector<char> &rejected() { return rejected_; }
+    // While frozen, the shared unknowns (sensor errors, lever arm) are held at their values.
+    void set_frozen(bool frozen) { frozen_ = frozen; }
+    double pass_time() const { return pass_time_; }
+    double solve_time() const { return solve_time_; }
+
+    Linearized linearize(const Estimate &est) const {
+        const auto t0 = Clock::now();
+        const PassContext ctx{input_, config_, layout_, rejected_, frozen_};
+        Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0};
+        for_each_arc(layout_.arcs, threads_, [&](int k) {
+            lin.arcs[static_cast<std::size_t>(k)] = linearize_arc(ctx, arcs_[static_cast<std::size_t>(k)], est, k);
+        });
+        pass_time_ += seconds_since(t0);
+        const auto t1 = Clock::now();
+        assemble(est, lin);
+        solve_time_ += seconds_since(t1);
+        return lin;
+    }
+
+    // The same linearization with the current rejections (no pass over the IMU data).
+    void reassemble(const Estimate &est, Linearized &lin) const {
+        const auto t0 = Clock::now();
+        const PassContext ctx{input_, config_, layout_, rejected_, false};
+        for (auto &a : lin.arcs) {
+            accumulate_rows(ctx, a);
+        }
+        lin.system = NormalSystem(layout_);
+        lin.ltpl = 0.0;
+        lin.observations = 0;
+        assemble(est, lin);
+        solve_time_ += seconds_since(t0);
+    }
+
+    NormalSystem::Solution solve(const Linearized &lin, double lambda, bool with_covariance) const {
+        const auto t0 = Clock::now();
+        NormalSystem::Solution s = lin.system.solve(lambda, with_covariance);
+        solve_time_ += seconds_since(t0);
+        return s;
+    }
+
+    Estimate corrected(const Estimate &est, const Eigen::VectorXd &dy) const {
+        Estimate out = est;
+        for (int k = 0; k < layout_.arcs; ++k) {
+            out.arc_initial[static_cast<std::size_t>(k)] = apply_state_correction(
+                est.arc_initial[static_cast<std::size_t>(k)], dy.segment<9>(layout_.arc_offset(k)));
+        }
+        const int s0 = layout_.shared_offset();
+        for (int m = 0; m < layout_.sensor_errors; ++m) {
+            nav::set_imu_error_param(out.errors, m, nav::imu_error_param(est.errors, m) + dy[s0 + m]);
+        }
+        if (layout_.lever_arm) {
+            out.lever_arm_b += dy.segment<3>(s0 + layout_.lever_arm_offset());
+        }
+        return out;
+    }
+
+    // The output pass: the trajectory with std from the covariance of the final system.
+    std::vector<TrajectoryEpoch> output(const Estimate &est, const Linearized &lin,
+                                        const NormalSystem::Covariance &cov, double variance_scale) const {
+        const auto t0 = Clock::now();
+        const PassContext ctx{input_, config_, layout_, rejected_, false};
+        std::vector<std::vector<TrajectoryEpoch>> parts(arcs_.size());
+        const int64_t interval = config_.output_rate_hz > 0.0 ? std::llround(1e6 / config_.output_rate_hz) : 0;
+        for_each_arc(layout_.arcs, threads_, [&](int k) {
+            const auto ku = static_cast<std::size_t>(k);
+            const Eigen::MatrixXd joint = cov.joint(k);
+            OutputRequest req;
+            req.covariance = &joint;
+            req.previous = &lin.arcs[ku];
+            req.interval_us = interval;
+            req.include_start = k == 0;
+            req.variance_scale = variance_scale;
+            req.out = &parts[ku];
+            parts[ku].reserve(arcs_[ku].imu_end - arcs_[ku].imu_begin + 1);
+            linearize_arc(ctx, arcs_[ku], est, k, &req);
+        });
+        std::vector<TrajectoryEpoch> out;
+        std::size_t n = 0;
+        for (const auto &p : parts) {
+            n += p.size();
+        }
+        out.reserve(n);
+        for (auto &p : parts) {
+            out.insert(out.end(), p.begin(), p.end());
+        }
+        pass_time_ += seconds_since(t0);
+        return out;
+    }
+
+    void log(const std::string &s) const {
+        if (log_) {
+            log_(s);
+        }
+    }
+
+private:
+    // DGPS contributions of every arc plus the continuity pseudo-observations between arcs:
+    // 0 = x_end(k) - x_start(k+1), weighted by the inverse of the IMU process noise over arc k.
+    void assemble(const Estimate &est, Linearized &lin) const {
+        NormalSystem &sys = lin.system;
+        const int S = layout_.shared();
+        for (int k = 0; k < layout_.arcs; ++k) {
+            const ArcLinearization &a = lin.arcs[static_cast<std::size_t>(k)];
+            sys.diag(k) += a.N_aa;
+            sys.border(k) += a.N_as;
+            sys.shared() += a.N_ss;
+            sys.rhs_arc(k) += a.n_a;
+            sys.rhs_shared() += a.n_s;
+            lin.ltpl += a.ltpl;
+            lin.observations += a.observations;
+        }
+        for (int k = 0; k + 1 < layout_.arcs; ++k) {
+            const ArcLinearization &a = lin.arcs[static_cast<std::size_t>(k)];
+            const Vector9d l = -state_difference(a.end_state, est.arc_initial[static_cast<std::size_t>(k + 1)]);
+            const Matrix9d W = a.noise.back().inverse();
+            const Matrix9d Ja = a.J_end.leftCols(9);
+            const Eigen::MatrixXd Js = a.J_end.rightCols(S);
+            sys.diag(k) += Ja.transpose() * W * Ja;
+            sys.diag(k + 1) += W;
+            sys.lower(k) += -W * Ja;
+            sys.border(k) += Ja.transpose() * W * Js;
+            sys.border(k + 1) += -W * Js;
+            sys.shared() += Js.transpose() * W * Js;
+            sys.rhs_arc(k) += Ja.transpose() * W * l;
+            sys.rhs_arc(k + 1) += -W * l;
+            sys.rhs_shared() += Js.transpose() * W * l;
+            lin.ltpl += l.dot(W * l);
+            lin.observations += 9;
+        }
+        // A-priori constraints of the shared unknowns: 0 = x - x_prior, weight 1/sigma^2.
+        for (int i = 0; i < S; ++i) {
+            const double sigma = prior_std(i);
+            const double value = i < layout_.sensor_errors
+                                     ? nav::imu_error_param(est.errors, i)
+                                     : est.lever_arm_b[i - layout_.lever_arm_offset()] -
+                                           config_.lever_arm_m[i - layout_.lever_arm_offset()];
+            const double w = 1.0 / (sigma * sigma);
+            sys.shared()(i, i) += w;
+            sys.rhs_shared()[i] += -value * w;
+            lin.ltpl += value * value * w;
+            lin.observations += 1;
+            if (frozen_) {
+                // a weight far above any data: the correction of this unknown is ~0
+                sys.shared()(i, i) += 1e12 * sys.shared()(i, i);
+            }
+        }
+    }
+
+    double prior_std(int shared_index) const {
+        if (shared_index >= layout_.sensor_errors) {
+            return config_.lever_arm_prior_m;
+        }
+        if (shared_index < 3) {
+            return config_.accel_bias_prior_mps2;
+        }
+        if (shared_index < 6) {
+            return config_.gyro_bias_prior_radps;
+        }
+        if (shared_index < 12) {
+            return config_.scale_prior;
+        }
+        return config_.g_sens_prior;
+    }
+
+    const PreparedInput &input_;
+    const AdjustConfig &config_;
+    std::vector<Arc> arcs_;
+    const ProgressLog &log_;
+    UnknownLayout layout_;
+    std::vector<char> rejected_;
+    int threads_ = 1;
+    bool frozen_ = false;
+    mutable double pass_time_ = 0.0;
+    mutable double solve_time_ = 0.0;
+};
+
+struct IterationResult {
+    bool converged = false;
+    int iterations = 0;
+    std::string note;
+};
+
+// Gauss-Newton with Levenberg-Marquardt damping: a trial step is kept when it does not
+// increase v^T P v; otherwise lambda grows tenfold and the step is recomputed from the same
+// normal equations. `lin` ends at the final estimate.
+IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int max_iterations, double tolerance) {
+    IterationResult r;
+    double lambda = 0.0;
+    const UnknownLayout &layout = adj.layout();
+    while (r.iterations < max_iterations) {
+        const NormalSystem::Solution sol = adj.solve(lin, lambda, true);
+        double worst = 0.0;
+        int worst_i = 0;
+        for (int i = 0; i < layout.total(); ++i) {
+            const double ratio = std::abs(sol.dy[i]) / std::max(sol.covariance.std(layout, i), 1e-300);
+            if (ratio > worst) {
+                worst = ratio;
+                worst_i = i;
+            }
+        }
+        if (worst < tolerance && r.iterations > 0) {
+            // the step the current normal equations propose is negligible: converged
+            r.converged = true;
+            return r;
+        }
+        Estimate trial = adj.corrected(est, sol.dy);
+        Linearized trial_lin = adj.linearize(trial);
+        ++r.iterations;
+        std::ostringstream msg;
+        msg << "iteration " << r.iterations << ": v'Pv " << lin.ltpl << " -> " << trial_lin.ltpl
+            << ", largest correction " << worst << " std";
+        const bool finite = std::isfinite(trial_lin.ltpl);
+        if (finite && std::abs(trial_lin.ltpl - lin.ltpl) <= 1e-10 * lin.ltpl && worst < 1.0) {
+            // v'Pv no longer changes beyond rounding: the remaining corrections are the noise of
+            // the numerical derivatives, and further steps cannot improve the solution
+            adj.log(msg.str() + ": v'Pv stationary, converged");
+            if (trial_lin.ltpl <= lin.ltpl) {
+                est = std::move(trial);
+                lin = std::move(trial_lin);
+            }
+            r.converged = true;
+            return r;
+        }
+        if (finite && trial_lin.ltpl <= lin.ltpl * (1.0 + 1e-9) + 1e-12) {
+            est = std::move(trial);
+            lin = std::move(trial_lin);
+            lambda = lambda > 1e-7 ? lambda / 10.0 : 0.0;
+            adj.log(msg.str() + (lambda > 0.0 ? " (damped)" : ""));
+        } else {
+            adj.log(msg.str() + ": rejected, more damping");
+            lambda = lambda == 0.0 ? 1e-3 : lambda * 10.0;
+            if (lambda > 1e8) {
+                if (worst < tolerance) { // no further decrease possible, already at the minimum
+                    r.converged = true;
+                    return r;
+                }
+                throw AdjustError("the iterations diverge: no step reduces v'Pv (" + std::to_string(lin.ltpl) +
+                                  ") even with strong damping; the initial values are too far off or the data "
+                                  "are inconsistent");
+            }
+        }
+        const std::string name = worst_i < layout.shared_offset()
+                                     ? "arc " + std::to_string(worst_i / 9) + " " + arc_state_name(worst_i % 9)
+                                     : shared_name(layout, worst_i - layout.shared_offset());
+        r.note = "the largest correction in the last iteration was " + std::to_string(worst) + " std (" + name + ")";
+    }
+    return r;
+}
+
+// Standardized residuals of one observation row: w_i = v_i / sqrt(Qvv_ii),
+// Qvv = P^-1 -/+ A Sigma A^T (minus for observations in the adjustment, plus for rejected
+// ones, whose residual is a prediction; Koch 1999 eq. 3.111, Teunissen 2000 §4.6).
+Eigen::Matrix<double, 6, 1> standardized(const ObservationRow &row, const Eigen::MatrixXd &joint, bool included) {
+    const int d = row.dim;
+    const Eigen::MatrixXd A = row.A.topRows(d);
+    const Eigen::MatrixXd ASA = A * joint * A.transpose();
+    Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int i = 0; i < d; ++i) {
+        const double q = 1.0 / row.w[i] + (included ? -ASA(i, i) : ASA(i, i));
+        w[i] = q > 0.0 ? -row.l[i] / std::sqrt(q) : 0.0;
+    }
+    return w;
+}
+
+} // namespace
+
+AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log) {
+    const auto t_start = Clock::now();
+    validate(config);
+    const PreparedInput in = prepare_input(input, config);
+    std::vector<Arc> arcs = make_arcs(in, config.arc_length_s);
+    Adjuster adj(in, config, arcs, log);
+    const UnknownLayout &layout = adj.layout();
+
+    // Redundancy before any work: DGPS components plus continuity must exceed the unknowns.
+    int64_t n_obs = 9 * (layout.arcs - 1);
+    for (const auto &f : in.dgps) {
+        n_obs += f.has_velocity && config.use_dgps_velocity ? 6 : 3;
+    }
+    if (n_obs <= layout.total()) {
+        throw AdjustError("too few DGPS epochs: " + std::to_string(in.dgps.size()) + " epochs give " +
+                          std::to_string(n_obs) + " observations for " + std::to_string(layout.total()) +
+                          " unknowns (" + std::to_string(layout.arcs) + " arcs of 9 initial values and " +
+                          std::to_string(layout.shared()) + " sensor errors / lever arm)");
+    }
+
+    AdjustResult result;
+    AdjustSummary &sum = result.summary;
+    Estimate est;
+    est.lever_arm_b = config.lever_arm_m;
+    for (std::size_t k = 0; k < arcs.size(); ++k) {
+        if (k == 0 && input.initial_state) {
+            est.arc_initial.push_back(*input.initial_state);
+            sum.alignment_method = "given by the user";
+            continue;
+        }
+        const Alignment a = align_at(in, arcs[k].start_utime, config.lever_arm_m);
+        est.arc_initial.push_back(a.state);
+        if (k == 0) {
+            sum.alignment_method = a.method;
+        }
+    }
+    adj.log("initial values: " + sum.alignment_method + "; " + std::to_string(arcs.size()) + " arcs, " +
+            std::to_string(layout.total()) + " unknowns");
+
+    // Stage 1: the initial values alone, sensor errors held at zero. Far-off initial values
+    // (degrees of heading) otherwise leak into the sensor errors in the first, most
+    // nonlinear steps and the iterations can settle in a wrong minimum. Heading is the one
+    // initial value whose error can be arbitrarily large (gyrocompassing with poor gyros, a
+    // wrong alignment): a start 180 deg off sits on a saddle of v'Pv, so when stage 1 ends
+    // with a poor fit, starts turned by 90, 180, 270 deg are tried and the best is kept.
+    IterationResult it;
+    if (config.initial_heading_offset_rad != 0.0) {
+        for (auto &x : est.arc_initial) {
+            x = rotate_heading(x, config.initial_heading_offset_rad);
+        }
+    }
+    {
+        adj.set_frozen(true);
+        auto stage1 = [&](Estimate &e) {
+            Linearized l0 = adj.linearize(e);
+            const IterationResult r0 = iterate(adj, e, l0, kStage1Iterations, 0.1);
+            sum.iterations += r0.iterations;
+            const double dof = std::max<double>(static_cast<double>(l0.observations - layout.total()), 1.0);
+            return l0.ltpl / dof;
+        };
+        double best_fit = stage1(est);
+        adj.log("initial values settled: v'Pv per degree of freedom " + std::to_string(best_fit));
+        if (config.heading_search && best_fit > kPoorFit) {
+            const Estimate first = est;
+            for (int turn = 1; turn < 4; ++turn) {
+                Estimate e = first;
+                for (auto &x : e.arc_initial) {
+                    x = rotate_heading(x, turn * M_PI / 2.0);
+                }
+                const double fit = stage1(e);
+                adj.log("heading search: start turned by " + std::to_string(90 * turn) + " deg fits with " +
+                        std::to_string(fit));
+                if (fit < best_fit) {
+                    best_fit = fit;
+                    est = e;
+                }
+            }
+        }
+        adj.set_frozen(false);
+    }
+    Linearized lin = adj.linearize(est);
+    const double k_crit = normal_quantile(1.0 - config.outlier_alpha / 2.0);
+    const double mask_s = config.arc_length_s > 0.0 ? std::min(config.arc_length_s, 10.0) : 10.0;
+    NormalSystem::Covariance cov;
+    std::vector<Eigen::Matrix<double, 6, 1>> w_all(in.dgps.size(), Eigen::Matrix<double, 6, 1>::Zero());
+    int stage2_iterations = 0;
+    for (int round = 0;; ++round) {
+        const IterationResult r =
+            iterate(adj, est, lin, config.max_iterations - stage2_iterations, config.convergence_tolerance);
+        sum.iterations += r.iterations;
+        stage2_iterations += r.iterations;
+        it = r;
+        cov = adj.solve(lin, 0.0, true).covariance;
+
+        // w-test of every DGPS epoch
+        struct Candidate {
+            double w;
+            std::size_t j;
+        };
+        std::vector<Candidate> cand;
+        for (int k = 0; k < layout.arcs; ++k) {
+            const Eigen::MatrixXd joint = cov.joint(k);
+            for (const ObservationRow &row : lin.arcs[static_cast<std::size_t>(k)].rows) {
+                const bool included = !adj.rejected()[row.dgps_index];
+                w_all[row.dgps_index] = standardized(row, joint, included);
+                const double wmax = w_all[row.dgps_index].head(row.dim).cwiseAbs().maxCoeff();
+                if (included && wmax > k_crit) {
+                    cand.push_back({wmax, row.dgps_index});
+                }
+            }
+        }
+        if (cand.empty() || round >= config.max_rejection_rounds || !it.converged) {
+            break;
+        }
+        // Reject the largest |w| first; an outlier inflates its neighbours' w, so skip
+        // candidates within mask_s of one rejected in this round.
+        std::sort(cand.begin(), cand.end(), [](const Candidate &a, const Candidate &b) { return a.w > b.w; });
+        std::vector<int64_t> taken;
+        for (const Candidate &c : cand) {
+            const int64_t t = in.dgps[c.j].utime;
+            const bool near = std::any_of(taken.begin(), taken.end(), [&](int64_t u) {
+                return std::abs(static_cast<double>(u - t)) * 1e-6 < mask_s;
+            });
+            if (!near) {
+                adj.rejected()[c.j] = 1;
+                taken.push_back(t);
+            }
+        }
+        ++sum.rejection_rounds;
+        adj.log("rejection round " + std::to_string(sum.rejection_rounds) + ": " + std::to_string(taken.size()) +
+                " DGPS epochs rejected (|w| > " + std::to_string(k_crit) + ")");
+        adj.reassemble(est, lin);
+        if (stage2_iterations >= config.max_iterations) {
+            it.converged = false;
+            break;
+        }
+    }
+
+    // Quality figures
+    sum.converged = it.converged;
+    sum.arcs = layout.arcs;
+    sum.unknowns = layout.total();
+    sum.observations = lin.observations;
+    sum.redundancy = lin.observations - layout.total();
+    sum.global_test_statistic = lin.ltpl;
+    sum.sigma0 = sum.redundancy > 0 ? std::sqrt(lin.ltpl / static_cast<double>(sum.redundancy)) : 0.0;
+    if (sum.redundancy > 0) {
+        const double r = static_cast<double>(sum.redundancy);
+        sum.global_test_lower = chi2_quantile(config.global_test_alpha / 2.0, r);
+        sum.global_test_upper = chi2_quantile(1.0 - config.global_test_alpha / 2.0, r);
+        sum.global_test_passed = lin.ltpl >= sum.global_test_lower && lin.ltpl <= sum.global_test_upper;
+    }
+    // The a-priori std are reported unless the data say they are too optimistic.
+    sum.std_scaled_by_sigma0 = sum.redundancy > 0 && lin.ltpl > sum.global_test_upper;
+    const double variance_scale = sum.std_scaled_by_sigma0 ? sum.sigma0 * sum.sigma0 : 1.0;
+
+    // Residuals per DGPS epoch
+    Eigen::Vector3d sq = Eigen::Vector3d::Zero();
+    for (const auto &a : lin.arcs) {
+        for (const ObservationRow &row : a.rows) {
+            DgpsResidual res;
+            res.utime = in.dgps[row.dgps_index].utime;
+            res.v_ned_m = -row.l.head<3>();
+            res.w = w_all[row.dgps_index].head<3>();
+            res.rejected = adj.rejected()[row.dgps_index] != 0;
+            if (res.rejected) {
+                ++sum.dgps_rejected;
+            } else {
+                sq += res.v_ned_m.cwiseAbs2();
+            }
+            result.residuals.push_back(res);
+        }
+    }
+    sum.dgps_epochs = static_cast<int>(in.dgps.size());
+    const int accepted = sum.dgps_epochs - sum.dgps_rejected;
+    sum.residual_rms_ned_m = accepted > 0 ? Eigen::Vector3d((sq / accepted).cwiseSqrt()) : Eigen::Vector3d::Zero();
+
+    // Estimated parameters
+    result.sensor_errors = est.errors;
+    result.lever_arm_m = est.lever_arm_b;
+    const auto names = nav::imu_error_names(config.sensor_errors);
+    for (int m = 0; m < layout.sensor_errors; ++m) {
+        result.parameters.push_back({names[static_cast<std::size_t>(m)], nav::imu_error_param(est.errors, m),
+                                     std::sqrt(variance_scale * std::max(cov.shared(m, m), 0.0)),
+                                     nav::imu_error_unit(m)});
+    }
+    if (layout.lever_arm) {
+        for (int i = 0; i < 3; ++i) {
+            const int s = layout.lever_arm_offset() + i;
+            result.parameters.push_back({shared_name(layout, s), est.lever_arm_b[i],
+                                         std::sqrt(variance_scale * std::max(cov.shared(s, s), 0.0)), "m"});
+        }
+    }
+
+    result.trajectory = adj.output(est, lin, cov, variance_scale);
+
+    sum.imu_samples = static_cast<int64_t>(in.imu.size()) - in.imu_missing;
+    sum.imu_missing = in.imu_missing;
+    sum.imu_gaps = in.gaps;
+    std::ostringstream note;
+    if (!it.converged) {
+        note << "did not converge in " << sum.iterations << " iterations: " << it.note << ". ";
+    }
+    if (in.imu_missing > 0) {
+        note << "bridged " << in.imu_missing << " missing IMU samples in " << in.gaps.size() << " gaps (first after "
+             << format_gps_time(in.gaps.front().after_utime) << "). ";
+    }
+    sum.message = note.str();
+    sum.mechanization_time_s = adj.pass_time();
+    sum.solve_time_s = adj.solve_time();
+    sum.processing_time_s = seconds_since(t_start);
+    return result;
+}
+
+} // namespace geotraj::adjust

@@ -1,0 +1,31 @@
+// The least-squares GPS/INS integration of Seifert & Kleusberg, with arcs: from raw IMU
+// increments and DGPS positions to the trajectory with standard deviations.
+//
+//  1. input checks, IMU gaps bridged (input_check)
+//  2. arcs (arcs) and initial values per arc (alignment)
+//  3. Gauss-Newton iterations: one lockstep pass over the IMU data per iteration gives the
+//     numerical design matrix and the normal equations (arc_pass), solved with their sparse
+//     structure (normal_system); Levenberg-Marquardt damping when a step does not reduce
+//     v^T P v; stop when every correction is below convergence_tolerance of its std
+//  4. quality control: w-test of every DGPS epoch, rejection of outliers in rounds, each
+//     followed by new iterations; a-posteriori sigma0 and the global test
+//  5. an output pass: the trajectory at the output rate with its standard deviations
+// This is the one code path of `geotraj adjust` and of the geotrajd worker.
+#pragma once
+
+#include "service/adjust/adjust_config.hpp"
+#include "service/adjust/problem.hpp"
+#include "service/adjust/result.hpp"
+
+#include <functional>
+#include <string>
+
+namespace geotraj::adjust {
+
+// Called with a short description of each step ("iteration 3: v'Pv = ..."); may be empty.
+using ProgressLog = std::function<void(const std::string &)>;
+
+// Throws AdjustError for input the adjustment cannot use (the message says what and when).
+AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log = {});
+
+} // namespace geotraj::adjust

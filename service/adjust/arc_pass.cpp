@@ -1,0 +1,304 @@
+#include "service/adjust/arc_pass.hpp"
+
+#include "service/adjust/process_noise.hpp"
+#include "service/nav/attitude.hpp"
+#include "service/nav/earth.hpp"
+#include "service/nav/lever_arm.hpp"
+#include "service/nav/mechanization.hpp"
+
+#include <cmath>
+
+namespace geotraj::adjust {
+
+nav::NavState interpolate_state(const nav::NavState &a, const nav::NavState &b, int64_t t) {
+    if (t >= b.utime) {
+        return b;
+    }
+    if (t <= a.utime) {
+        return a;
+    }
+    const double T = static_cast<double>(b.utime - a.utime) * 1e-6;
+    const double s = static_cast<double>(t - a.utime) * 1e-6 / T;
+    // Cubic Hermite basis (position from a, with the end velocities as tangents).
+    const double h10 = s * s * s - 2.0 * s * s + s;
+    const double h01 = -2.0 * s * s * s + 3.0 * s * s;
+    const double h11 = s * s * s - s * s;
+    const Eigen::Vector3d d_ned = position_difference_ned(b.pos, a.pos);
+    const Eigen::Vector3d offset = h10 * T * a.vel_n + h01 * d_ned + h11 * T * b.vel_n;
+    Vector9d dx = Vector9d::Zero();
+    dx.head<3>() = offset;
+    nav::NavState x = apply_state_correction(a, dx);
+    x.utime = t;
+    x.vel_n = (1.0 - s) * a.vel_n + s * b.vel_n;
+    x.q_bn = a.q_bn.slerp(s, b.q_bn);
+    return x;
+}
+
+Eigen::Vector3d euler_std(const Eigen::Quaterniond &q_bn, const Eigen::Matrix3d &cov_psi) {
+    const nav::Euler e = nav::quat_to_euler(q_bn);
+    const double sy = std::sin(e.yaw_rad), cy = std::cos(e.yaw_rad);
+    const double sp = std::sin(e.pitch_rad), cp = std::cos(e.pitch_rad);
+    // psi = M (droll, dpitch, dyaw): the three Euler axes resolved in n.
+    Eigen::Matrix3d M;
+    M.col(0) << cp * cy, cp * sy, -sp;
+    M.col(1) << -sy, cy, 0.0;
+    M.col(2) << 0.0, 0.0, 1.0;
+    const Eigen::Matrix3d Minv = M.inverse();
+    const Eigen::Matrix3d cov = Minv * cov_psi * Minv.transpose();
+    return cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+namespace {
+
+// The copies of one arc: 0 = nominal, 1..9 = the initial-state perturbations,
+// 10.. = one per sensor-error parameter.
+struct Copies {
+    std::vector<nav::InsState> ins;
+    std::vector<nav::ImuErrors> errors;
+    std::vector<double> step; // perturbation of copy c (unused for 0)
+};
+
+Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, int n_err) {
+    Copies c;
+    const int n = 1 + kArcStates + n_err;
+    c.ins.reserve(static_cast<std::size_t>(n));
+    c.errors.assign(static_cast<std::size_t>(n), errors);
+    c.step.assign(static_cast<std::size_t>(n), 0.0);
+    c.ins.push_back(nav::ins_start(x0));
+    for (int j = 0; j < kArcStates; ++j) {
+        c.step[static_cast<std::size_t>(1 + j)] = arc_state_step(j);
+        c.ins.push_back(nav::ins_start(perturb_state(x0, j, arc_state_step(j))));
+    }
+    for (int m = 0; m < n_err; ++m) {
+        const std::size_t idx = static_cast<std::size_t>(1 + kArcStates + m);
+        c.step[idx] = sensor_error_step(m);
+        nav::set_imu_error_param(c.errors[idx], m, nav::imu_error_param(errors, m) + sensor_error_step(m));
+        c.ins.push_back(nav::ins_start(x0));
+    }
+    return c;
+}
+
+// The states of all copies at time t (interpolated between their last two states).
+std::vector<nav::NavState> states_at(const Copies &c, int64_t t) {
+    std::vector<nav::NavState> out;
+    out.reserve(c.ins.size());
+    for (const auto &s : c.ins) {
+        out.push_back(interpolate_state(s.nav_prev, s.nav, t));
+    }
+    return out;
+}
+
+// d(state)/d(unknowns) from the copies' differences to the nominal: 9 x (9 + shared).
+Eigen::Matrix<double, 9, Eigen::Dynamic> state_jacobian(const std::vector<nav::NavState> &x, const Copies &c,
+                                                         const UnknownLayout &layout) {
+    Eigen::Matrix<double, 9, Eigen::Dynamic> J = Eigen::Matrix<double, 9, Eigen::Dynamic>::Zero(9, 9 + layout.shared());
+    for (std::size_t k = 1; k < x.size(); ++k) {
+        J.col(static_cast<Eigen::Index>(k - 1)) = state_difference(x[k], x[0]) / c.step[k];
+    }
+    return J;
+}
+
+// One DGPS epoch: predicted antenna position (and velocity) of every copy, differenced.
+ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std::size_t j,
+                               const std::vector<nav::NavState> &x, const Copies &c, const Eigen::Vector3d &w_ib_b) {
+    const nav::DgpsFix &fix = ctx.input.dgps[j];
+    const UnknownLayout &layout = ctx.layout;
+    const bool with_vel = fix.has_velocity && ctx.config.use_dgps_velocity;
+    ObservationRow row;
+    row.dgps_index = j;
+    row.dim = with_vel ? 6 : 3;
+    row.A = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, 9 + layout.shared());
+    const Eigen::Vector3d &l_b = est.lever_arm_b;
+
+    const Eigen::Matrix3d C0 = x[0].q_bn.toRotationMatrix();
+    const nav::Geodetic antenna = nav::lever_arm_position(x[0].pos, C0, l_b);
+    // misclosure, observed minus computed, NED metres at the computed antenna
+    row.l.head<3>() = position_difference_ned(fix.pos, antenna);
+    const double scale = ctx.config.dgps_std_scale;
+    row.w.head<3>() = (scale * fix.std_ned_m).cwiseAbs2().cwiseInverse();
+    Eigen::Vector3d v_ant0 = Eigen::Vector3d::Zero();
+    if (with_vel) {
+        v_ant0 = nav::lever_arm_velocity_n(x[0].pos, x[0].vel_n, C0, w_ib_b, l_b);
+        row.l.tail<3>() = fix.vel_n - v_ant0;
+        row.w.tail<3>() = (scale * fix.std_vel_ned_mps).cwiseAbs2().cwiseInverse();
+    }
+    for (std::size_t k = 1; k < x.size(); ++k) {
+        const Eigen::Matrix3d Ck = x[k].q_bn.toRotationMatrix();
+        const auto col = static_cast<Eigen::Index>(k - 1);
+        row.A.block<3, 1>(0, col) = (position_difference_ned(x[k].pos, x[0].pos) + (Ck - C0) * l_b) / c.step[k];
+        if (with_vel) {
+            const Eigen::Vector3d v = x[k].vel_n + Ck * w_ib_b.cross(l_b);
+            row.A.block<3, 1>(3, col) = (v - (x[0].vel_n + C0 * w_ib_b.cross(l_b))) / c.step[k];
+        }
+    }
+    if (layout.lever_arm) {
+        // the lever arm enters linearly: d(x_ant)/d(l_b) = C_bn, d(v_ant)/d(l_b) = C_bn [w x]
+        const Eigen::Index col = 9 + layout.lever_arm_offset();
+        row.A.block<3, 3>(0, col) = C0;
+        if (with_vel) {
+            row.A.block<3, 3>(3, col) = C0 * nav::skew(w_ib_b);
+        }
+    }
+    return row;
+}
+
+void accumulate(ArcLinearization &lin, const ObservationRow &row) {
+    const int d = row.dim;
+    const auto A = row.A.topRows(d);
+    const auto Aa = A.leftCols(9);
+    const auto As = A.rightCols(A.cols() - 9);
+    const Eigen::VectorXd w = row.w.head(d);
+    const Eigen::VectorXd l = row.l.head(d);
+    const Eigen::MatrixXd WAa = w.asDiagonal() * Aa;
+    const Eigen::MatrixXd WAs = w.asDiagonal() * As;
+    lin.N_aa += Aa.transpose() * WAa;
+    lin.N_as += WAa.transpose() * As;
+    lin.N_ss += As.transpose() * WAs;
+    lin.n_a += WAa.transpose() * l;
+    lin.n_s += WAs.transpose() * l;
+    lin.ltpl += l.dot(w.cwiseProduct(l));
+    lin.observations += d;
+}
+
+// The process-noise covariance at time tau from the arc start (nearest earlier table entry).
+Matrix9d noise_at(const ArcLinearization &lin, double tau_s) {
+    if (lin.noise.empty()) {
+        return Matrix9d::Zero();
+    }
+    std::size_t i = 0;
+    while (i + 1 < lin.noise_t_s.size() && lin.noise_t_s[i + 1] <= tau_s) {
+        ++i;
+    }
+    return lin.noise[i];
+}
+
+TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &c, const UnknownLayout &layout,
+                                                      const OutputRequest &req, const Arc &arc) {
+    TrajectoryEpoch e;
+    e.state = x[0];
+    const auto J = state_jacobian(x, c, layout);
+    Matrix9d cov = J * (*req.covariance) * J.transpose();
+    // Within the arc the IMU noise makes the true trajectory wander from the arc's
+    // deterministic one; the fit pins it at both ends, so take the noise accumulated over
+    // the Brownian-bridge time (t - t_s)(t_e - t)/T.
+    const double T = static_cast<double>(arc.end_utime - arc.start_utime) * 1e-6;
+    const double a = static_cast<double>(x[0].utime - arc.start_utime) * 1e-6;
+    if (req.previous != nullptr && T > 0.0) {
+        cov += noise_at(*req.previous, a * (T - a) / T);
+    }
+    cov *= req.variance_scale;
+    e.std_pos_ned_m = cov.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+    e.std_vel_ned_mps = cov.diagonal().segment<3>(3).cwiseMax(0.0).cwiseSqrt();
+    e.std_rpy_rad = euler_std(x[0].q_bn, cov.block<3, 3>(6, 6));
+    return e;
+}
+
+} // namespace
+
+void accumulate_rows(const PassContext &ctx, ArcLinearization &lin) {
+    const int S = ctx.layout.shared();
+    lin.N_aa.setZero();
+    lin.N_as = Eigen::MatrixXd::Zero(9, S);
+    lin.N_ss = Eigen::MatrixXd::Zero(S, S);
+    lin.n_a.setZero();
+    lin.n_s = Eigen::VectorXd::Zero(S);
+    lin.ltpl = 0.0;
+    lin.observations = 0;
+    for (const ObservationRow &row : lin.rows) {
+        if (!ctx.rejected[row.dgps_index]) {
+            accumulate(lin, row);
+        }
+    }
+}
+
+ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Estimate &est, int arc_index,
+                               const OutputRequest *output) {
+    const UnknownLayout &layout = ctx.layout;
+    const int S = layout.shared();
+    const auto &imu = ctx.input.imu;
+    const auto &dgps = ctx.input.dgps;
+
+    ArcLinearization lin;
+    lin.N_as = Eigen::MatrixXd::Zero(9, S);
+    lin.N_ss = Eigen::MatrixXd::Zero(S, S);
+    lin.n_s = Eigen::VectorXd::Zero(S);
+
+    nav::NavState x0 = est.arc_initial[static_cast<std::size_t>(arc_index)];
+    x0.utime = arc.start_utime;
+    Copies c = make_copies(x0, est.errors, ctx.states_only ? 0 : layout.sensor_errors);
+
+    std::size_t j = arc.dgps_begin;
+    // DGPS at the arc's start (first arc only): the initial states themselves.
+    std::vector<nav::NavState> x_now;
+    auto current_states = [&]() {
+        x_now.clear();
+        for (const auto &s : c.ins) {
+            x_now.push_back(s.nav);
+        }
+    };
+    Eigen::Vector3d w_ib_b = imu[arc.imu_begin].dtheta_b / imu[arc.imu_begin].dt_s;
+    while (j < arc.dgps_end && dgps[j].utime <= arc.start_utime) {
+        current_states();
+        lin.rows.push_back(observation_row(ctx, est, j, x_now, c, w_ib_b));
+        if (!ctx.rejected[j]) {
+            accumulate(lin, lin.rows.back());
+        }
+        ++j;
+    }
+    if (output != nullptr && output->include_start) {
+        current_states();
+        output->out->push_back(output_epoch(x_now, c, layout, *output, arc));
+    }
+
+    // Nominal trajectory samples for the process noise, one per second.
+    std::vector<NoiseSample> noise_samples;
+    noise_samples.push_back({0.0, x0.q_bn.toRotationMatrix(), Eigen::Vector3d::Zero()});
+    Eigen::Vector3d dv_acc = Eigen::Vector3d::Zero();
+    double dt_acc = 0.0;
+
+    int64_t last_output_slot = -1;
+    for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
+        const nav::ImuSample &s = imu[i];
+        nav::mechanize_lockstep(c.ins, c.errors, s, ctx.config.scheme);
+        w_ib_b = s.dtheta_b / s.dt_s;
+
+        while (j < arc.dgps_end && dgps[j].utime <= s.utime) {
+            lin.rows.push_back(observation_row(ctx, est, j, states_at(c, dgps[j].utime), c, w_ib_b));
+            if (!ctx.rejected[j]) {
+                accumulate(lin, lin.rows.back());
+            }
+            ++j;
+        }
+
+        dv_acc += s.dvel_b;
+        dt_acc += s.dt_s;
+        const double t_rel = static_cast<double>(s.utime - arc.start_utime) * 1e-6;
+        if (t_rel >= noise_samples.back().t_s + 1.0 || i + 1 == arc.imu_end) {
+            const Eigen::Matrix3d C = c.ins[0].nav.q_bn.toRotationMatrix();
+            noise_samples.push_back({t_rel, C, C * dv_acc / dt_acc});
+            dv_acc.setZero();
+            dt_acc = 0.0;
+        }
+
+        if (output != nullptr) {
+            const int64_t slot = output->interval_us > 0 ? s.utime / output->interval_us : static_cast<int64_t>(i);
+            if (slot != last_output_slot) {
+                last_output_slot = slot;
+                current_states();
+                output->out->push_back(output_epoch(x_now, c, layout, *output, arc));
+            }
+        }
+    }
+    noise_samples.front().f_n = noise_samples.size() > 1 ? noise_samples[1].f_n : Eigen::Vector3d::Zero();
+
+    current_states();
+    lin.end_state = x_now[0];
+    lin.J_end = state_jacobian(x_now, c, layout);
+    lin.noise = propagate_process_noise(noise_samples, ctx.config);
+    for (const auto &ns : noise_samples) {
+        lin.noise_t_s.push_back(ns.t_s);
+    }
+    return lin;
+}
+
+} // namespace geotraj::adjust

@@ -1,0 +1,61 @@
+// The normal equations of the paper's eq. (12), N dy = n with N = A^T P A, n = A^T P l,
+// in the structure the arcs give them: block tridiagonal in the arcs' 9 x 9 blocks (DGPS
+// observations on the diagonal, continuity between neighbours) plus a dense border of the
+// shared unknowns (sensor errors, lever arm). Solved by block Cholesky of the tridiagonal
+// part and the Schur complement on the border, never forming a dense matrix of the mission:
+// O(K 9^3 + K 9^2 S + S^3) for K arcs and S shared unknowns.
+#pragma once
+
+#include "service/adjust/unknowns.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace geotraj::adjust {
+
+class NormalSystem {
+public:
+    explicit NormalSystem(const UnknownLayout &layout);
+
+    Matrix9d &diag(int k) { return diag_[static_cast<std::size_t>(k)]; }
+    Matrix9d &lower(int k) { return lower_[static_cast<std::size_t>(k)]; } // block (k+1, k)
+    Eigen::MatrixXd &border(int k) { return border_[static_cast<std::size_t>(k)]; } // (k, shared)
+    Eigen::MatrixXd &shared() { return shared_; }
+    Vector9d &rhs_arc(int k) { return rhs_arc_[static_cast<std::size_t>(k)]; }
+    Eigen::VectorXd &rhs_shared() { return rhs_shared_; }
+
+    const UnknownLayout &layout() const { return layout_; }
+
+    // Joint covariance blocks of N^-1 that the trajectory and the statistics need.
+    struct Covariance {
+        std::vector<Matrix9d> arc;                // Sigma_kk
+        std::vector<Eigen::MatrixXd> arc_shared;  // Sigma_ks, 9 x S
+        Eigen::MatrixXd shared;                   // Sigma_ss
+        // [[Sigma_kk, Sigma_ks], [Sigma_sk, Sigma_ss]]
+        Eigen::MatrixXd joint(int k) const;
+        // The standard deviation of unknown i (global index).
+        double std(const UnknownLayout &layout, int i) const;
+    };
+
+    struct Solution {
+        Eigen::VectorXd dy;      // corrections, global layout
+        Covariance covariance;   // of the undamped system (lambda = 0) when requested
+    };
+
+    // Solves (N + lambda diag(N)) dy = n (Levenberg-Marquardt damping for lambda > 0) and,
+    // if with_covariance, the covariance blocks of N^-1. Throws AdjustError naming the
+    // unknowns that are not observable when N is singular or nearly so.
+    Solution solve(double lambda, bool with_covariance) const;
+
+private:
+    UnknownLayout layout_;
+    std::vector<Matrix9d> diag_;
+    std::vector<Matrix9d> lower_;
+    std::vector<Eigen::MatrixXd> border_;
+    Eigen::MatrixXd shared_;
+    std::vector<Vector9d> rhs_arc_;
+    Eigen::VectorXd rhs_shared_;
+};
+
+} // namespace geotraj::adjust

@@ -1,0 +1,77 @@
+// What an adjustment returns: the trajectory at the output rate with standard deviations,
+// the estimated unknowns with theirs, the DGPS residuals and the quality figures.
+#pragma once
+
+#include "service/adjust/problem.hpp"
+#include "service/nav/imu_errors.hpp"
+#include "service/nav/nav_state.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace geotraj::adjust {
+
+// One epoch of the solved trajectory of the IMU centre.
+struct TrajectoryEpoch {
+    nav::NavState state;
+    Eigen::Vector3d std_pos_ned_m = Eigen::Vector3d::Zero();
+    Eigen::Vector3d std_vel_ned_mps = Eigen::Vector3d::Zero();
+    Eigen::Vector3d std_rpy_rad = Eigen::Vector3d::Zero(); // roll, pitch, yaw
+};
+
+// The residual of one DGPS epoch after the adjustment.
+struct DgpsResidual {
+    int64_t utime = 0;
+    Eigen::Vector3d v_ned_m = Eigen::Vector3d::Zero(); // adjusted minus observed antenna position, NED
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();       // standardized residuals (w-test statistics)
+    bool rejected = false;                             // rejected as an outlier
+};
+
+// One estimated sensor error or lever-arm component.
+struct EstimatedParameter {
+    std::string name;
+    double value = 0.0;
+    double std = 0.0;
+    std::string unit;
+};
+
+struct AdjustSummary {
+    bool converged = false;
+    int iterations = 0;
+    int rejection_rounds = 0;
+    int arcs = 0;
+    int unknowns = 0;
+    int64_t observations = 0;      // DGPS components plus continuity pseudo-observations
+    int64_t redundancy = 0;
+    double sigma0 = 0.0;           // a-posteriori standard deviation of unit weight
+    double global_test_statistic = 0.0; // v^T P v
+    double global_test_lower = 0.0;     // chi^2 acceptance interval at global_test_alpha
+    double global_test_upper = 0.0;
+    bool global_test_passed = false;
+    bool std_scaled_by_sigma0 = false;  // true when the reported std were multiplied by sigma0
+    Eigen::Vector3d residual_rms_ned_m = Eigen::Vector3d::Zero(); // over accepted DGPS epochs
+    int dgps_epochs = 0;
+    int dgps_rejected = 0;
+    int64_t imu_samples = 0;
+    int64_t imu_missing = 0;
+    std::vector<ImuGap> imu_gaps;
+    std::string alignment_method;
+    std::string message;  // notes for the user (convergence, bridged gaps)
+    double processing_time_s = 0.0;
+    double mechanization_time_s = 0.0; // share of the time spent in passes over the IMU data
+    double solve_time_s = 0.0;         // share spent forming and solving the normal equations
+};
+
+struct AdjustResult {
+    AdjustSummary summary;
+    std::vector<TrajectoryEpoch> trajectory;
+    std::vector<DgpsResidual> residuals;
+    nav::ImuErrors sensor_errors;
+    Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();
+    std::vector<EstimatedParameter> parameters; // sensor errors, then lever arm (if estimated)
+};
+
+} // namespace geotraj::adjust

@@ -1,0 +1,67 @@
+// The unknowns of the adjustment and how they perturb a navigation state.
+//
+// Per arc, the 9 initial values of the INS (paper eq. 3, 8). They are parametrized as an
+// error state about the current estimate: position offsets north, east, down in metres,
+// velocity offsets in m/s, and a small rotation psi of the n-frame attitude in rad,
+// q_bn' = exp(psi) q_bn. This is the paper's (lat, lon, h, vn, ve, vd, yaw, pitch, roll)
+// reparametrized so that all columns are in comparable units and attitude has no
+// singularity at pitch +-90 deg; roll, pitch, yaw and their std are reported at the edges.
+// After the arcs, the shared unknowns: the IMU sensor errors of the configured set
+// (paper §4, eq. 15-18), then optionally the antenna lever arm (3, body FRD, m).
+#pragma once
+
+#include "service/nav/imu_errors.hpp"
+#include "service/nav/nav_state.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace geotraj::adjust {
+
+inline constexpr int kArcStates = 9;
+using Vector9d = Eigen::Matrix<double, 9, 1>;
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+
+struct UnknownLayout {
+    int arcs = 1;
+    int sensor_errors = 0; // count of the configured ImuErrorSet
+    bool lever_arm = false;
+
+    int shared() const { return sensor_errors + (lever_arm ? 3 : 0); }
+    int total() const { return kArcStates * arcs + shared(); }
+    int arc_offset(int k) const { return kArcStates * k; }
+    int shared_offset() const { return kArcStates * arcs; }
+    int lever_arm_offset() const { return sensor_errors; } // within the shared block
+};
+
+// Names of the unknowns for messages: "arc 3 position north", "gyro_bias_z", "lever_arm_x".
+std::string arc_state_name(int component);
+std::string shared_name(const UnknownLayout &layout, int shared_index);
+
+// Perturbation sizes of the numerical design matrix (paper §3.2, eq. 13-14). Each is large
+// enough that its effect on the state at the end of an arc (>= 1e-3 m) is far above the
+// rounding of the state (about 1e-9 m, 1e-15 rad), so the difference quotient keeps
+// >= 6 significant digits, and small enough that the neglected second-order term is below
+// 1e-4 of the first (the problem is close to linear in these units):
+//   position 1 m, velocity 0.01 m/s, attitude 1e-5 rad;
+//   accelerometer bias 1e-4 m/s^2 (10 mGal), gyro bias 1e-7 rad/s (0.02 deg/h),
+//   scale factors 1e-4 (100 ppm), g-sensitive terms 1e-7 rad/s per m/s^2 (or per (m/s^2)^2).
+double arc_state_step(int component);
+double sensor_error_step(int parameter);
+
+// The state moved by delta along one error-state component.
+nav::NavState perturb_state(const nav::NavState &x, int component, double delta);
+// The state moved by a whole error-state vector.
+nav::NavState apply_state_correction(const nav::NavState &x, const Vector9d &dx);
+
+// a minus b as an error state resolved at b: NED metres, m/s, and the rotation psi with
+// q_a = exp(psi) q_b (rad).
+Vector9d state_difference(const nav::NavState &a, const nav::NavState &b);
+
+// The position part only, NED metres at b.
+Eigen::Vector3d position_difference_ned(const nav::Geodetic &a, const nav::Geodetic &b);
+
+} // namespace geotraj::adjust

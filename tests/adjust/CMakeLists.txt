@@ -1,0 +1,15 @@
+add_library(geotraj_test_scenario STATIC scenario.cpp)
+target_link_libraries(geotraj_test_scenario PUBLIC geotraj_adjust geotraj_nav)
+geotraj_target_settings(geotraj_test_scenario)
+
+geotraj_test(adjust_accuracy_test accuracy_test.cpp)
+target_link_libraries(adjust_accuracy_test PRIVATE geotraj_test_scenario)
+
+geotraj_test(adjust_normal_system_test normal_system_test.cpp)
+target_link_libraries(adjust_normal_system_test PRIVATE geotraj_adjust)
+
+geotraj_test(adjust_failures_test failures_test.cpp)
+target_link_libraries(adjust_failures_test PRIVATE geotraj_test_scenario)
+
+geotraj_test(adjust_paper_reference_test paper_reference_test.cpp)
+target_link_libraries(adjust_paper_reference_test PRIVATE geotraj_test_scenario)

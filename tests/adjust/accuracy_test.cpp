@@ -1,0 +1,288 @@
+// Accuracy of the least-squares integration on the project's simulator (the engine issue's
+// S1-S7); every test prints its figures.
+#include "service/adjust/adjustment.hpp"
+#include "service/adjust/unknowns.hpp"
+#include "service/nav/attitude.hpp"
+#include "tests/adjust/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace {
+
+using namespace geotraj;
+using test::Flight;
+constexpr double kDeg = M_PI / 180.0;
+
+void print_parameters(const adjust::AdjustResult &r, const nav::ImuErrors *truth) {
+    for (std::size_t m = 0; m < r.parameters.size(); ++m) {
+        const auto &p = r.parameters[m];
+        const double t = truth != nullptr && m < 12 ? nav::imu_error_param(*truth, static_cast<int>(m)) : NAN;
+        std::printf("  %-14s %+.6e +- %.2e %-6s (true %+.6e, %+.1f std)\n", p.name.c_str(), p.value, p.std,
+                    p.unit.c_str(), t, (p.value - t) / p.std);
+    }
+}
+
+// S1, the paper's formulation: one arc over a 10-minute flight with two turns, bias-only IMU,
+// 1 Hz DGPS, initial values off by 2 m, 0.5 m/s, 1 deg roll/pitch, 5 deg heading.
+TEST(AdjustAccuracy, S1PaperFormulationOneArc) {
+    nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+    imu.seed = 11;
+    nav::DgpsSimConfig dgps;
+    dgps.seed = 12;
+    const Flight f = test::simulate_flight(test::survey_plan(600.0, 3), imu, dgps);
+
+    adjust::AdjustInput in = f.input();
+    nav::NavState x0 = nav::truth_state(f.traj, 0.0, imu.t0_utime);
+    adjust::Vector9d off;
+    off << 2.0, -2.0, 2.0, 0.5, -0.5, 0.5, 1.0 * kDeg, -1.0 * kDeg, 5.0 * kDeg;
+    in.initial_state = adjust::apply_state_correction(x0, off);
+
+    adjust::AdjustConfig cfg;
+    cfg.arc_length_s = 0.0;
+    cfg.sensor_errors = nav::ImuErrorSet::BiasScale;
+    const adjust::AdjustResult r = adjust::run_adjustment(in, cfg, [](const std::string &s) {
+        std::printf("  %s\n", s.c_str());
+    });
+    const test::Accuracy a = test::accuracy(r, f, 10);
+    std::printf("S1: %d iterations, converged %d, sigma0 %.3f, %s\n", r.summary.iterations, r.summary.converged,
+                r.summary.sigma0, test::describe(a).c_str());
+    print_parameters(r, &f.imu.report.errors);
+
+    EXPECT_TRUE(r.summary.converged);
+    EXPECT_LE(r.summary.iterations, 10);
+    EXPECT_LE(a.pos_rms_m, 0.03);
+    EXPECT_LE(a.rpy_rms_deg.x(), 0.002);
+    EXPECT_LE(a.rpy_rms_deg.y(), 0.002);
+    EXPECT_LE(a.rpy_rms_deg.z(), 0.01);
+    for (int m = 0; m < 12; ++m) {
+        const double truth = nav::imu_error_param(f.imu.report.errors, m);
+        const auto &p = r.parameters[static_cast<std::size_t>(m)];
+        const double err = std::abs(p.value - truth);
+        EXPECT_TRUE(err <= 3.0 * p.std || err <= 0.05 * std::abs(truth)) << p.name << " " << p.value << " vs " << truth;
+    }
+}
+
+} // namespace
+
+namespace {
+
+// S2's flight: navigation-grade IMU, one hour, six lines, 1 Hz DGPS 5/8 cm.
+nav::ImuSimConfig navigation_imu() {
+    nav::ImuSimConfig imu = nav::imu_preset("navigation");
+    imu.seed = 21;
+    return imu;
+}
+
+nav::DgpsSimConfig dgps_1hz(uint64_t seed) {
+    nav::DgpsSimConfig d;
+    d.seed = seed;
+    return d;
+}
+
+adjust::AdjustConfig navigation_config() {
+    adjust::AdjustConfig cfg; // the defaults are the navigation preset's noise
+    cfg.sensor_errors = nav::ImuErrorSet::BiasScale;
+    return cfg;
+}
+
+struct Solved {
+    adjust::AdjustResult result;
+    test::Accuracy acc;
+};
+
+Solved run(const Flight &f, const adjust::AdjustConfig &cfg, const char *label, adjust::AdjustInput in = {}) {
+    if (in.imu.empty()) {
+        in = f.input();
+    }
+    Solved r{adjust::run_adjustment(in, cfg), {}};
+    r.acc = test::accuracy(r.result, f, 5);
+    std::printf("%s: %.1f s (passes %.1f s, solve %.2f s), %d iterations, converged %d, sigma0 %.3f, %d/%d DGPS "
+                "rejected\n  %s\n",
+                label, r.result.summary.processing_time_s, r.result.summary.mechanization_time_s,
+                r.result.summary.solve_time_s, r.result.summary.iterations, r.result.summary.converged,
+                r.result.summary.sigma0, r.result.summary.dgps_rejected, r.result.summary.dgps_epochs,
+                test::describe(r.acc).c_str());
+    return r;
+}
+
+void expect_s2_accuracy(const test::Accuracy &a) {
+    EXPECT_LE(a.pos_rms_m, 0.03);
+    EXPECT_LE(a.vel_rms_mps, 0.005);
+    EXPECT_LE(a.rpy_rms_deg.x(), 0.002);
+    EXPECT_LE(a.rpy_rms_deg.y(), 0.002);
+    EXPECT_LE(a.rpy_rms_deg.z(), 0.005);
+    EXPECT_GE(a.normalized_rms, 0.5);
+    EXPECT_LE(a.normalized_rms, 2.0);
+}
+
+class NavigationFlight : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        flight_ = new Flight(test::simulate_flight(test::survey_plan(3600.0, 6), navigation_imu(), dgps_1hz(22)));
+    }
+    static void TearDownTestSuite() { delete flight_; }
+    static Flight *flight_;
+};
+Flight *NavigationFlight::flight_ = nullptr;
+
+// S2: arcs, navigation grade, initial values computed by geotraj.
+TEST_F(NavigationFlight, S2ArcsNavigationGrade) {
+    const Solved r = run(*flight_, navigation_config(), "S2");
+    EXPECT_TRUE(r.result.summary.converged);
+    expect_s2_accuracy(r.acc);
+}
+
+// The arc-length table on S2's data.
+TEST_F(NavigationFlight, ArcLengthTable) {
+    std::printf("arc length | pos RMS m | vel RMS m/s | roll/pitch/yaw RMS deg | RMS(err/std) | time s\n");
+    for (double arc : {0.0, 300.0, 60.0, 30.0, 10.0}) {
+        adjust::AdjustConfig cfg = navigation_config();
+        cfg.arc_length_s = arc;
+        cfg.max_rejection_rounds = 0;
+        const adjust::AdjustResult r = adjust::run_adjustment(flight_->input(), cfg);
+        const test::Accuracy a = test::accuracy(r, *flight_, 5);
+        std::printf("%10s | %9.4f | %11.5f | %.5f %.5f %.5f | %12.2f | %6.1f\n",
+                    arc == 0.0 ? "mission" : std::to_string(static_cast<int>(arc)).c_str(), a.pos_rms_m,
+                    a.vel_rms_mps, a.rpy_rms_deg.x(), a.rpy_rms_deg.y(), a.rpy_rms_deg.z(), a.normalized_rms,
+                    r.summary.processing_time_s);
+        if (arc == 60.0) {
+            expect_s2_accuracy(a);
+        }
+    }
+}
+
+// S4: 1 % of the DGPS epochs off by 1-5 m.
+TEST_F(NavigationFlight, S4Outliers) {
+    nav::DgpsSimConfig d = dgps_1hz(22);
+    d.outlier_fraction = 0.01;
+    const Flight f{flight_->traj, flight_->imu_config, flight_->imu, {}};
+    Flight g = f;
+    nav::DgpsSimConfig dd = d;
+    dd.imu_rate_hz = flight_->imu_config.rate_hz;
+    dd.t0_utime = flight_->imu_config.t0_utime;
+    g.dgps = nav::simulate_dgps(g.traj, dd);
+    ASSERT_GT(g.dgps.outliers.size(), 20u);
+    const Solved r = run(g, navigation_config(), "S4");
+    std::vector<char> is_outlier(g.dgps.fixes.size(), 0);
+    for (const auto &o : g.dgps.outliers) {
+        is_outlier[o.fix_index] = 1;
+    }
+    int caught = 0, false_alarms = 0;
+    for (std::size_t j = 0; j < r.result.residuals.size(); ++j) {
+        ASSERT_EQ(r.result.residuals[j].utime, g.dgps.fixes[j].utime);
+        if (r.result.residuals[j].rejected) {
+            (is_outlier[j] ? caught : false_alarms)++;
+        }
+    }
+    const double good = static_cast<double>(g.dgps.fixes.size() - g.dgps.outliers.size());
+    std::printf("S4: %d of %zu outliers rejected, %d of %.0f good epochs rejected (%.2f %%)\n", caught,
+                g.dgps.outliers.size(), false_alarms, good, 100.0 * false_alarms / good);
+    EXPECT_GE(caught, static_cast<int>(std::ceil(0.95 * static_cast<double>(g.dgps.outliers.size()))));
+    EXPECT_LE(false_alarms, 0.005 * good);
+    expect_s2_accuracy(r.acc);
+}
+
+// S5: a 60 s DGPS outage on a straight line.
+TEST_F(NavigationFlight, S5Outage) {
+    const auto &segs = flight_->traj.path().segments;
+    double t_out = 0.0;
+    for (const auto &s : segs) {
+        if (s.kind == nav::SegmentKind::Line && s.index == 2) {
+            t_out = 0.5 * (s.t0_s + s.t1_s) - 30.0;
+        }
+    }
+    ASSERT_GT(t_out, 0.0);
+    Flight g = *flight_;
+    nav::DgpsSimConfig d = dgps_1hz(22);
+    d.outages.push_back({t_out, t_out + 60.0});
+    d.imu_rate_hz = flight_->imu_config.rate_hz;
+    d.t0_utime = flight_->imu_config.t0_utime;
+    g.dgps = nav::simulate_dgps(g.traj, d);
+    const Solved r = run(g, navigation_config(), "S5");
+    double worst = 0.0, worst_ratio = 0.0;
+    for (const auto &e : r.result.trajectory) {
+        const double t = static_cast<double>(e.state.utime - g.imu_config.t0_utime) * 1e-6;
+        if (t < t_out || t > t_out + 60.0) {
+            continue;
+        }
+        const nav::NavState truth = nav::truth_state(g.traj, t, g.imu_config.t0_utime);
+        const Eigen::Vector3d dp = adjust::position_difference_ned(e.state.pos, truth.pos);
+        worst = std::max(worst, dp.norm());
+        for (int k = 0; k < 3; ++k) {
+            worst_ratio = std::max(worst_ratio, std::abs(dp[k]) / e.std_pos_ned_m[k]);
+        }
+    }
+    std::printf("S5: outage %.0f-%.0f s: max position error %.3f m, max |error|/std %.2f\n", t_out, t_out + 60.0,
+                worst, worst_ratio);
+    EXPECT_LE(worst, 0.5);
+    EXPECT_LE(worst_ratio, 3.0);
+}
+
+// S6: initial heading off by 10, 30, 90 and 180 deg converges to the same solution.
+TEST_F(NavigationFlight, S6ConvergenceBasin) {
+    adjust::AdjustConfig base = navigation_config();
+    base.max_rejection_rounds = 0;
+    const adjust::AdjustResult ref = adjust::run_adjustment(flight_->input(), base);
+    for (double off : {10.0, 30.0, 90.0, 180.0}) {
+        adjust::AdjustConfig cfg = base;
+        cfg.initial_heading_offset_rad = off * kDeg;
+        const adjust::AdjustResult r = adjust::run_adjustment(flight_->input(), cfg);
+        ASSERT_EQ(r.trajectory.size(), ref.trajectory.size());
+        double dp = 0.0, da = 0.0;
+        for (std::size_t i = 0; i < r.trajectory.size(); i += 50) {
+            dp = std::max(dp, adjust::position_difference_ned(r.trajectory[i].state.pos, ref.trajectory[i].state.pos)
+                                  .norm());
+            da = std::max(da, r.trajectory[i].state.q_bn.angularDistance(ref.trajectory[i].state.q_bn) / kDeg);
+        }
+        std::printf("S6: heading off by %5.1f deg: %d iterations, converged %d; max difference to the reference "
+                    "solution %.2e m, %.2e deg\n",
+                    off, r.summary.iterations, r.summary.converged, dp, da);
+        EXPECT_TRUE(r.summary.converged);
+        EXPECT_LE(dp, 1e-3);
+        EXPECT_LE(da, 1e-4);
+    }
+}
+
+// S7: the lever arm estimated after a flight with turns.
+TEST(AdjustAccuracy, S7LeverArm) {
+    const Eigen::Vector3d lever(0.45, -0.30, -1.25);
+    nav::DgpsSimConfig d = dgps_1hz(72);
+    d.lever_arm_b_m = lever;
+    const Flight f = test::simulate_flight(test::survey_plan(1800.0, 4), navigation_imu(), d);
+    adjust::AdjustConfig cfg = navigation_config();
+    cfg.estimate_lever_arm = true;
+    const Solved r = run(f, cfg, "S7");
+    const Eigen::Vector3d est = r.result.lever_arm_m;
+    std::printf("S7: lever arm %.4f %.4f %.4f m (true %.4f %.4f %.4f), error %.4f m\n", est.x(), est.y(), est.z(),
+                lever.x(), lever.y(), lever.z(), (est - lever).norm());
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_LE(std::abs(est[i] - lever[i]), 0.02) << "axis " << i;
+    }
+}
+
+// S3: tactical MEMS IMU, 30 minutes.
+TEST(AdjustAccuracy, S3TacticalMems) {
+    nav::ImuSimConfig imu = nav::imu_preset("tactical-mems");
+    imu.seed = 31;
+    const Flight f = test::simulate_flight(test::survey_plan(1800.0, 4), imu, dgps_1hz(32));
+    adjust::AdjustConfig cfg;
+    cfg.sensor_errors = nav::ImuErrorSet::BiasScale;
+    adjust::apply_setting(cfg, "arw_deg_per_sqrt_h", "0.1");
+    adjust::apply_setting(cfg, "vrw_mps_per_sqrt_h", "0.1");
+    adjust::apply_setting(cfg, "gyro_bias_instability_deg_per_h", "25");
+    adjust::apply_setting(cfg, "accel_bias_instability_mgal", "200");
+    adjust::apply_setting(cfg, "bias_correlation_time_s", "3600");
+    const Solved r = run(f, cfg, "S3");
+    EXPECT_TRUE(r.result.summary.converged);
+    EXPECT_LE(r.acc.pos_rms_m, 0.10);
+    EXPECT_LE(r.acc.rpy_rms_deg.x(), 0.03);
+    EXPECT_LE(r.acc.rpy_rms_deg.y(), 0.03);
+    EXPECT_LE(r.acc.rpy_rms_deg.z(), 0.2);
+    EXPECT_GE(r.acc.normalized_rms, 0.5);
+    EXPECT_LE(r.acc.normalized_rms, 2.0);
+}
+
+} // namespace
