@@ -93,6 +93,7 @@ std::string to_string(nav::ImuErrorSet set) {
 std::vector<std::string> setting_keys() {
     return {"sensor_errors",
             "scheme",
+            "bias_model",
             "lever_arm_m",
             "estimate_lever_arm",
             "arc_length_s",
@@ -130,6 +131,14 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
             c.scheme = nav::Scheme::PaperSimpson;
         } else {
             throw bad(key, value, "expected two-sample or paper");
+        }
+    } else if (key == "bias_model") {
+        if (value == "per-arc") {
+            c.per_arc_biases = true;
+        } else if (value == "constant") {
+            c.per_arc_biases = false;
+        } else {
+            throw bad(key, value, "expected per-arc or constant");
         }
     } else if (key == "lever_arm_m") {
         c.lever_arm_m = parse_vector3(key, value);

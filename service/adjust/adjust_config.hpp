@@ -19,6 +19,12 @@ struct AdjustConfig {
     nav::ImuErrorSet sensor_errors = nav::ImuErrorSet::BiasScale;
     nav::Scheme scheme = nav::Scheme::TwoSample;
 
+    // Biases per arc, tied between arcs by their random walk (bias instability over the arc),
+    // or one constant bias for the mission. Per arc needs a positive bias instability and is
+    // what an IMU whose bias wanders within the flight (MEMS) requires; with a stable bias the
+    // ties make it equal to the constant model.
+    bool per_arc_biases = true;
+
     // Antenna phase centre minus IMU centre in the body frame FRD, m; estimated as three
     // more unknowns when estimate_lever_arm is set (then lever_arm_m is the initial value).
     Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();
@@ -59,7 +65,7 @@ struct AdjustConfig {
     // Gauss-Newton / Levenberg-Marquardt iterations.
     int max_iterations = 20;
     // Converged when every correction is below this fraction of its standard deviation.
-    double convergence_tolerance = 1e-3;
+    double convergence_tolerance = 0.01;
 
     // Output rate of the trajectory, Hz; 0 = every IMU sample.
     double output_rate_hz = 0.0;

@@ -21,10 +21,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// v'Pv per degree of freedom above which stage 1 is taken to have found a wrong heading:
-// a right start with the sensor errors still at zero fits within a factor of ~10-100 of the
-// noise even for a tactical MEMS IMU; a wrong heading misses by kilometres in the turns.
-constexpr double kPoorFit = 1e4;
+// v'Pv per degree of freedom above which a solution is taken to have started from a wrong
+// heading: a right one fits at sigma0 ~ 1 (sigma0^2 ~ 1), a wrong heading misses by metres
+// to kilometres in the turns.
+constexpr double kPoorFit = 100.0;
+// Corrections (in std) below which a step that fails to reduce v'Pv means convergence: the
+// forward-difference design matrix leaves corrections of ~1e-3 std that no step can remove.
+constexpr double kNoiseFloor = 0.05;
 // Iterations allowed to stage 1 (per start); it only has to get the initial values close.
 constexpr int kStage1Iterations = 8;
 
@@ -84,6 +87,8 @@ public:
           rejected_(input.dgps.size(), 0) {
         layout_.arcs = static_cast<int>(arcs_.size());
         layout_.sensor_errors = nav::imu_error_count(config.sensor_errors);
+        layout_.arc_biases = config.per_arc_biases && layout_.sensor_errors >= 6 && layout_.arcs > 1 &&
+                             config.accel_bias_instability_mps2 > 0.0 && config.gyro_bias_instability_radps > 0.0;
         layout_.lever_arm = config.estimate_lever_arm;
         threads_ = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     }
@@ -133,12 +138,17 @@ public:
     Estimate corrected(const Estimate &est, const Eigen::VectorXd &dy) const {
         Estimate out = est;
         for (int k = 0; k < layout_.arcs; ++k) {
-            out.arc_initial[static_cast<std::size_t>(k)] = apply_state_correction(
-                est.arc_initial[static_cast<std::size_t>(k)], dy.segment<9>(layout_.arc_offset(k)));
+            const auto ku = static_cast<std::size_t>(k);
+            const int a0 = layout_.arc_offset(k);
+            out.arc_initial[ku] = apply_state_correction(est.arc_initial[ku], dy.segment<9>(a0));
+            if (layout_.arc_biases) {
+                out.arc_bias[ku] += dy.segment<6>(a0 + kArcStates);
+            }
         }
         const int s0 = layout_.shared_offset();
-        for (int m = 0; m < layout_.sensor_errors; ++m) {
-            nav::set_imu_error_param(out.errors, m, nav::imu_error_param(est.errors, m) + dy[s0 + m]);
+        for (int s = 0; s < layout_.shared_sensor_errors(); ++s) {
+            const int m = layout_.shared_param(s);
+            nav::set_imu_error_param(out.errors, m, nav::imu_error_param(est.errors, m) + dy[s0 + s]);
         }
         if (layout_.lever_arm) {
             out.lever_arm_b += dy.segment<3>(s0 + layout_.lever_arm_offset());
@@ -201,54 +211,90 @@ private:
             lin.ltpl += a.ltpl;
             lin.observations += a.observations;
         }
+        const int B = layout_.arc_block();
+        // d(next arc's initial nav state)/d(its arc block): [I 0]
+        Eigen::MatrixXd E = Eigen::MatrixXd::Zero(9, B);
+        E.leftCols(9).setIdentity();
         for (int k = 0; k + 1 < layout_.arcs; ++k) {
             const ArcLinearization &a = lin.arcs[static_cast<std::size_t>(k)];
             const Vector9d l = -state_difference(a.end_state, est.arc_initial[static_cast<std::size_t>(k + 1)]);
             const Matrix9d W = a.noise.back().inverse();
-            const Matrix9d Ja = a.J_end.leftCols(9);
+            const Eigen::MatrixXd Ja = a.J_end.leftCols(B);
             const Eigen::MatrixXd Js = a.J_end.rightCols(S);
             sys.diag(k) += Ja.transpose() * W * Ja;
-            sys.diag(k + 1) += W;
-            sys.lower(k) += -W * Ja;
+            sys.diag(k + 1) += E.transpose() * W * E;
+            sys.lower(k) += -E.transpose() * W * Ja;
             sys.border(k) += Ja.transpose() * W * Js;
-            sys.border(k + 1) += -W * Js;
+            sys.border(k + 1) += -E.transpose() * W * Js;
             sys.shared() += Js.transpose() * W * Js;
             sys.rhs_arc(k) += Ja.transpose() * W * l;
-            sys.rhs_arc(k + 1) += -W * l;
+            sys.rhs_arc(k + 1) += -E.transpose() * W * l;
             sys.rhs_shared() += Js.transpose() * W * l;
             lin.ltpl += l.dot(W * l);
             lin.observations += 9;
+            if (layout_.arc_biases) {
+                // 0 = b(k) - b(k+1), weighted by the bias random walk over the arc,
+                // variance 2 sigma^2 T / tau (Groves eq. 14.85 for T << tau)
+                const double T = a.noise_t_s.back();
+                const double tau = config_.bias_correlation_time_s;
+                Eigen::Matrix<double, 6, 1> w;
+                w.head<3>().setConstant(tau / (2.0 * T * std::pow(config_.accel_bias_instability_mps2, 2)));
+                w.tail<3>().setConstant(tau / (2.0 * T * std::pow(config_.gyro_bias_instability_radps, 2)));
+                const auto &b0 = est.arc_bias[static_cast<std::size_t>(k)];
+                const auto &b1 = est.arc_bias[static_cast<std::size_t>(k + 1)];
+                const Eigen::Matrix<double, 6, 1> lb = -(b0 - b1);
+                for (int i = 0; i < 6; ++i) {
+                    const int c = kArcStates + i;
+                    sys.diag(k)(c, c) += w[i];
+                    sys.diag(k + 1)(c, c) += w[i];
+                    sys.lower(k)(c, c) -= w[i];
+                    sys.rhs_arc(k)[c] += w[i] * lb[i];
+                    sys.rhs_arc(k + 1)[c] -= w[i] * lb[i];
+                    lin.ltpl += w[i] * lb[i] * lb[i];
+                }
+                lin.observations += 6;
+            }
         }
-        // A-priori constraints of the shared unknowns: 0 = x - x_prior, weight 1/sigma^2.
-        for (int i = 0; i < S; ++i) {
-            const double sigma = prior_std(i);
-            const double value = i < layout_.sensor_errors
-                                     ? nav::imu_error_param(est.errors, i)
-                                     : est.lever_arm_b[i - layout_.lever_arm_offset()] -
-                                           config_.lever_arm_m[i - layout_.lever_arm_offset()];
+        // A-priori constraints of the sensor errors (the first arc's biases when they are per
+        // arc) and of the lever arm: 0 = x - x_prior, weight 1/sigma^2.
+        auto constrain = [&](double &diag, double &rhs, double value, double sigma) {
             const double w = 1.0 / (sigma * sigma);
-            sys.shared()(i, i) += w;
-            sys.rhs_shared()[i] += -value * w;
+            diag += w;
+            rhs += -value * w;
             lin.ltpl += value * value * w;
             lin.observations += 1;
             if (frozen_) {
                 // a weight far above any data: the correction of this unknown is ~0
-                sys.shared()(i, i) += 1e12 * sys.shared()(i, i);
+                diag += 1e12 * diag;
             }
+        };
+        if (layout_.arc_biases) {
+            for (int m = 0; m < 6; ++m) {
+                const int c = kArcStates + m;
+                constrain(sys.diag(0)(c, c), sys.rhs_arc(0)[c], est.arc_bias[0][m], prior_std(m));
+                for (int k = 1; k < layout_.arcs && frozen_; ++k) {
+                    sys.diag(k)(c, c) += 1e12 * sys.diag(k)(c, c);
+                }
+            }
+        }
+        for (int i = 0; i < S; ++i) {
+            const int m = layout_.shared_param(i);
+            const double value = m >= 0 ? nav::imu_error_param(est.errors, m)
+                                        : est.lever_arm_b[i - layout_.lever_arm_offset()] -
+                                              config_.lever_arm_m[i - layout_.lever_arm_offset()];
+            constrain(sys.shared()(i, i), sys.rhs_shared()[i], value, m >= 0 ? prior_std(m) : config_.lever_arm_prior_m);
         }
     }
 
-    double prior_std(int shared_index) const {
-        if (shared_index >= layout_.sensor_errors) {
-            return config_.lever_arm_prior_m;
-        }
-        if (shared_index < 3) {
+    // The a-priori std of sensor-error parameter m.
+    double prior_std(int m) const {
+        if (m < 3) {
             return config_.accel_bias_prior_mps2;
         }
-        if (shared_index < 6) {
+        if (m < 6) {
             return config_.gyro_bias_prior_radps;
         }
-        if (shared_index < 12) {
+        if (m < 12) {
             return config_.scale_prior;
         }
         return config_.g_sens_prior;
@@ -302,7 +348,7 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
         msg << "iteration " << r.iterations << ": v'Pv " << lin.ltpl << " -> " << trial_lin.ltpl
             << ", largest correction " << worst << " std";
         const bool finite = std::isfinite(trial_lin.ltpl);
-        if (finite && std::abs(trial_lin.ltpl - lin.ltpl) <= 1e-10 * lin.ltpl && worst < 1.0) {
+        if (finite && std::abs(trial_lin.ltpl - lin.ltpl) <= 1e-8 * lin.ltpl && worst < 1.0) {
             // v'Pv no longer changes beyond rounding: the remaining corrections are the noise of
             // the numerical derivatives, and further steps cannot improve the solution
             adj.log(msg.str() + ": v'Pv stationary, converged");
@@ -318,6 +364,12 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
             lin = std::move(trial_lin);
             lambda = lambda > 1e-7 ? lambda / 10.0 : 0.0;
             adj.log(msg.str() + (lambda > 0.0 ? " (damped)" : ""));
+        } else if (worst < kNoiseFloor) {
+            // a step of a few hundredths of a std that does not reduce v'Pv: the iterations
+            // have reached the noise of the numerical derivatives
+            adj.log(msg.str() + ": not better, at the noise floor, converged");
+            r.converged = true;
+            return r;
         } else {
             adj.log(msg.str() + ": rejected, more damping");
             lambda = lambda == 0.0 ? 1e-3 : lambda * 10.0;
@@ -331,8 +383,9 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
                                   "are inconsistent");
             }
         }
+        const int B = layout.arc_block();
         const std::string name = worst_i < layout.shared_offset()
-                                     ? "arc " + std::to_string(worst_i / 9) + " " + arc_state_name(worst_i % 9)
+                                     ? "arc " + std::to_string(worst_i / B) + " " + arc_state_name(worst_i % B)
                                      : shared_name(layout, worst_i - layout.shared_offset());
         r.note = "the largest correction in the last iteration was " + std::to_string(worst) + " std (" + name + ")";
     }
@@ -380,6 +433,9 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     AdjustSummary &sum = result.summary;
     Estimate est;
     est.lever_arm_b = config.lever_arm_m;
+    if (layout.arc_biases) {
+        est.arc_bias.assign(arcs.size(), Eigen::Matrix<double, 6, 1>::Zero());
+    }
     for (std::size_t k = 0; k < arcs.size(); ++k) {
         if (k == 0 && input.initial_state) {
             est.arc_initial.push_back(*input.initial_state);
@@ -395,59 +451,68 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     adj.log("initial values: " + sum.alignment_method + "; " + std::to_string(arcs.size()) + " arcs, " +
             std::to_string(layout.total()) + " unknowns");
 
-    // Stage 1: the initial values alone, sensor errors held at zero. Far-off initial values
-    // (degrees of heading) otherwise leak into the sensor errors in the first, most
-    // nonlinear steps and the iterations can settle in a wrong minimum. Heading is the one
-    // initial value whose error can be arbitrarily large (gyrocompassing with poor gyros, a
-    // wrong alignment): a start 180 deg off sits on a saddle of v'Pv, so when stage 1 ends
-    // with a poor fit, starts turned by 90, 180, 270 deg are tried and the best is kept.
-    IterationResult it;
+    // Stage 1: the initial values alone, sensor errors held at their start values. Far-off
+    // initial values (degrees of heading) otherwise leak into the sensor errors in the first,
+    // most nonlinear steps and the iterations can settle in a wrong minimum. Stage 2: all
+    // unknowns. Heading is the one initial value whose error can be arbitrarily large
+    // (gyrocompassing with poor gyros, a wrong alignment), and a start 180 deg off sits on a
+    // saddle of v'Pv: when the two stages end with a poor fit, starts turned by 90, 180 and
+    // 270 deg are solved too and the best is kept.
     if (config.initial_heading_offset_rad != 0.0) {
         for (auto &x : est.arc_initial) {
             x = rotate_heading(x, config.initial_heading_offset_rad);
         }
     }
-    {
+    struct Attempt {
+        Estimate est;
+        Linearized lin;
+        IterationResult it;
+        double fit = 0.0; // v'Pv per degree of freedom
+    };
+    auto solve_from = [&](Estimate e) {
         adj.set_frozen(true);
-        auto stage1 = [&](Estimate &e) {
-            Linearized l0 = adj.linearize(e);
-            const IterationResult r0 = iterate(adj, e, l0, kStage1Iterations, 0.1);
-            sum.iterations += r0.iterations;
-            const double dof = std::max<double>(static_cast<double>(l0.observations - layout.total()), 1.0);
-            return l0.ltpl / dof;
-        };
-        double best_fit = stage1(est);
-        adj.log("initial values settled: v'Pv per degree of freedom " + std::to_string(best_fit));
-        if (config.heading_search && best_fit > kPoorFit) {
-            const Estimate first = est;
-            for (int turn = 1; turn < 4; ++turn) {
-                Estimate e = first;
-                for (auto &x : e.arc_initial) {
-                    x = rotate_heading(x, turn * M_PI / 2.0);
-                }
-                const double fit = stage1(e);
-                adj.log("heading search: start turned by " + std::to_string(90 * turn) + " deg fits with " +
-                        std::to_string(fit));
-                if (fit < best_fit) {
-                    best_fit = fit;
-                    est = e;
-                }
+        Linearized l0 = adj.linearize(e);
+        const IterationResult r0 = iterate(adj, e, l0, kStage1Iterations, 0.1);
+        adj.set_frozen(false);
+        Linearized l = adj.linearize(e);
+        IterationResult r = iterate(adj, e, l, config.max_iterations, config.convergence_tolerance);
+        r.iterations += r0.iterations;
+        const double dof = std::max<double>(static_cast<double>(l.observations - layout.total()), 1.0);
+        const double fit = l.ltpl / dof;
+        return Attempt{std::move(e), std::move(l), r, fit};
+    };
+    Attempt best = solve_from(est);
+    sum.iterations += best.it.iterations;
+    adj.log("solved from the initial values: v'Pv per degree of freedom " + std::to_string(best.fit));
+    if (config.heading_search && best.fit > kPoorFit) {
+        for (int turn = 1; turn < 4; ++turn) {
+            Estimate e = est;
+            for (auto &x : e.arc_initial) {
+                x = rotate_heading(x, turn * M_PI / 2.0);
+            }
+            Attempt a = solve_from(e);
+            sum.iterations += a.it.iterations;
+            adj.log("heading search: start turned by " + std::to_string(90 * turn) + " deg fits with " +
+                    std::to_string(a.fit));
+            if (a.fit < best.fit) {
+                best = std::move(a);
             }
         }
-        adj.set_frozen(false);
     }
-    Linearized lin = adj.linearize(est);
+    est = std::move(best.est);
+    Linearized lin = std::move(best.lin);
+    IterationResult it = best.it;
     const double k_crit = normal_quantile(1.0 - config.outlier_alpha / 2.0);
     const double mask_s = config.arc_length_s > 0.0 ? std::min(config.arc_length_s, 10.0) : 10.0;
     NormalSystem::Covariance cov;
     std::vector<Eigen::Matrix<double, 6, 1>> w_all(in.dgps.size(), Eigen::Matrix<double, 6, 1>::Zero());
-    int stage2_iterations = 0;
+    int rejection_iterations = 0;
     for (int round = 0;; ++round) {
-        const IterationResult r =
-            iterate(adj, est, lin, config.max_iterations - stage2_iterations, config.convergence_tolerance);
-        sum.iterations += r.iterations;
-        stage2_iterations += r.iterations;
-        it = r;
+        if (round > 0) {
+            it = iterate(adj, est, lin, config.max_iterations - rejection_iterations, config.convergence_tolerance);
+            sum.iterations += it.iterations;
+            rejection_iterations += it.iterations;
+        }
         cov = adj.solve(lin, 0.0, true).covariance;
 
         // w-test of every DGPS epoch
@@ -488,7 +553,7 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
         adj.log("rejection round " + std::to_string(sum.rejection_rounds) + ": " + std::to_string(taken.size()) +
                 " DGPS epochs rejected (|w| > " + std::to_string(k_crit) + ")");
         adj.reassemble(est, lin);
-        if (stage2_iterations >= config.max_iterations) {
+        if (rejection_iterations >= config.max_iterations) {
             it.converged = false;
             break;
         }
@@ -533,22 +598,44 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     const int accepted = sum.dgps_epochs - sum.dgps_rejected;
     sum.residual_rms_ned_m = accepted > 0 ? Eigen::Vector3d((sq / accepted).cwiseSqrt()) : Eigen::Vector3d::Zero();
 
-    // Estimated parameters
-    result.sensor_errors = est.errors;
-    result.lever_arm_m = est.lever_arm_b;
-    const auto names = nav::imu_error_names(config.sensor_errors);
-    for (int m = 0; m < layout.sensor_errors; ++m) {
-        result.parameters.push_back({names[static_cast<std::size_t>(m)], nav::imu_error_param(est.errors, m),
-                                     std::sqrt(variance_scale * std::max(cov.shared(m, m), 0.0)),
-                                     nav::imu_error_unit(m)});
-    }
-    if (layout.lever_arm) {
-        for (int i = 0; i < 3; ++i) {
-            const int s = layout.lever_arm_offset() + i;
-            result.parameters.push_back({shared_name(layout, s), est.lever_arm_b[i],
-                                         std::sqrt(variance_scale * std::max(cov.shared(s, s), 0.0)), "m"});
+    // Estimated parameters. Per-arc biases are reported as their mission mean with the mean
+    // of the arcs' std; the per-arc values are in result.arc_biases.
+    const double vs = variance_scale;
+    auto shared_std = [&](int s) { return std::sqrt(vs * std::max(cov.shared(s, s), 0.0)); };
+    nav::ImuErrors reported = est.errors;
+    if (layout.arc_biases) {
+        Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero(), mean_std = mean;
+        for (int k = 0; k < layout.arcs; ++k) {
+            const auto ku = static_cast<std::size_t>(k);
+            ArcBias ab;
+            ab.start_utime = arcs[ku].start_utime;
+            ab.value = est.arc_bias[ku];
+            for (int i = 0; i < 6; ++i) {
+                ab.std[i] = std::sqrt(vs * std::max(cov.arc[ku](kArcStates + i, kArcStates + i), 0.0));
+            }
+            mean += ab.value / layout.arcs;
+            mean_std += ab.std / layout.arcs;
+            result.arc_biases.push_back(ab);
+        }
+        reported.accel_bias_mps2 = mean.head<3>();
+        reported.gyro_bias_radps = mean.tail<3>();
+        const auto names = nav::imu_error_names(nav::ImuErrorSet::Bias);
+        for (int m = 0; m < 6; ++m) {
+            result.parameters.push_back({names[static_cast<std::size_t>(m)], mean[m], mean_std[m], nav::imu_error_unit(m)});
         }
     }
+    for (int s = 0; s < layout.shared(); ++s) {
+        const int m = layout.shared_param(s);
+        if (m >= 0) {
+            result.parameters.push_back({shared_name(layout, s), nav::imu_error_param(est.errors, m), shared_std(s),
+                                         nav::imu_error_unit(m)});
+        } else {
+            const int i = s - layout.lever_arm_offset();
+            result.parameters.push_back({shared_name(layout, s), est.lever_arm_b[i], shared_std(s), "m"});
+        }
+    }
+    result.sensor_errors = reported;
+    result.lever_arm_m = est.lever_arm_b;
 
     result.trajectory = adj.output(est, lin, cov, variance_scale);
 

@@ -51,29 +51,36 @@ Eigen::Vector3d euler_std(const Eigen::Quaterniond &q_bn, const Eigen::Matrix3d 
 namespace {
 
 // The copies of one arc: 0 = nominal, 1..9 = the initial-state perturbations,
-// 10.. = one per sensor-error parameter.
+// 10.. = one per sensor-error parameter; col[c] is the local column (arc block, then
+// shared) that copy c differentiates.
 struct Copies {
     std::vector<nav::InsState> ins;
     std::vector<nav::ImuErrors> errors;
     std::vector<double> step; // perturbation of copy c (unused for 0)
+    std::vector<int> col;
 };
 
-Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, int n_err) {
+Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const UnknownLayout &layout,
+                   bool states_only) {
     Copies c;
+    const int n_err = states_only ? 0 : layout.sensor_errors;
     const int n = 1 + kArcStates + n_err;
     c.ins.reserve(static_cast<std::size_t>(n));
     c.errors.assign(static_cast<std::size_t>(n), errors);
-    c.step.assign(static_cast<std::size_t>(n), 0.0);
     c.ins.push_back(nav::ins_start(x0));
+    c.step.push_back(0.0);
+    c.col.push_back(-1);
     for (int j = 0; j < kArcStates; ++j) {
-        c.step[static_cast<std::size_t>(1 + j)] = arc_state_step(j);
         c.ins.push_back(nav::ins_start(perturb_state(x0, j, arc_state_step(j))));
+        c.step.push_back(arc_state_step(j));
+        c.col.push_back(j);
     }
     for (int m = 0; m < n_err; ++m) {
         const std::size_t idx = static_cast<std::size_t>(1 + kArcStates + m);
-        c.step[idx] = sensor_error_step(m);
         nav::set_imu_error_param(c.errors[idx], m, nav::imu_error_param(errors, m) + sensor_error_step(m));
         c.ins.push_back(nav::ins_start(x0));
+        c.step.push_back(sensor_error_step(m));
+        c.col.push_back(layout.local_param_column(m));
     }
     return c;
 }
@@ -91,9 +98,10 @@ std::vector<nav::NavState> states_at(const Copies &c, int64_t t) {
 // d(state)/d(unknowns) from the copies' differences to the nominal: 9 x (9 + shared).
 Eigen::Matrix<double, 9, Eigen::Dynamic> state_jacobian(const std::vector<nav::NavState> &x, const Copies &c,
                                                          const UnknownLayout &layout) {
-    Eigen::Matrix<double, 9, Eigen::Dynamic> J = Eigen::Matrix<double, 9, Eigen::Dynamic>::Zero(9, 9 + layout.shared());
+    Eigen::Matrix<double, 9, Eigen::Dynamic> J =
+        Eigen::Matrix<double, 9, Eigen::Dynamic>::Zero(9, layout.arc_block() + layout.shared());
     for (std::size_t k = 1; k < x.size(); ++k) {
-        J.col(static_cast<Eigen::Index>(k - 1)) = state_difference(x[k], x[0]) / c.step[k];
+        J.col(c.col[k]) = state_difference(x[k], x[0]) / c.step[k];
     }
     return J;
 }
@@ -107,7 +115,7 @@ ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std:
     ObservationRow row;
     row.dgps_index = j;
     row.dim = with_vel ? 6 : 3;
-    row.A = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, 9 + layout.shared());
+    row.A = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, layout.arc_block() + layout.shared());
     const Eigen::Vector3d &l_b = est.lever_arm_b;
 
     const Eigen::Matrix3d C0 = x[0].q_bn.toRotationMatrix();
@@ -124,7 +132,7 @@ ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std:
     }
     for (std::size_t k = 1; k < x.size(); ++k) {
         const Eigen::Matrix3d Ck = x[k].q_bn.toRotationMatrix();
-        const auto col = static_cast<Eigen::Index>(k - 1);
+        const Eigen::Index col = c.col[k];
         row.A.block<3, 1>(0, col) = (position_difference_ned(x[k].pos, x[0].pos) + (Ck - C0) * l_b) / c.step[k];
         if (with_vel) {
             const Eigen::Vector3d v = x[k].vel_n + Ck * w_ib_b.cross(l_b);
@@ -133,7 +141,7 @@ ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std:
     }
     if (layout.lever_arm) {
         // the lever arm enters linearly: d(x_ant)/d(l_b) = C_bn, d(v_ant)/d(l_b) = C_bn [w x]
-        const Eigen::Index col = 9 + layout.lever_arm_offset();
+        const Eigen::Index col = layout.arc_block() + layout.lever_arm_offset();
         row.A.block<3, 3>(0, col) = C0;
         if (with_vel) {
             row.A.block<3, 3>(3, col) = C0 * nav::skew(w_ib_b);
@@ -144,9 +152,10 @@ ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std:
 
 void accumulate(ArcLinearization &lin, const ObservationRow &row) {
     const int d = row.dim;
+    const auto B = lin.N_aa.rows();
     const auto A = row.A.topRows(d);
-    const auto Aa = A.leftCols(9);
-    const auto As = A.rightCols(A.cols() - 9);
+    const auto Aa = A.leftCols(B);
+    const auto As = A.rightCols(A.cols() - B);
     const Eigen::VectorXd w = row.w.head(d);
     const Eigen::VectorXd l = row.l.head(d);
     const Eigen::MatrixXd WAa = w.asDiagonal() * Aa;
@@ -193,17 +202,31 @@ TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &
     return e;
 }
 
-} // namespace
-
-void accumulate_rows(const PassContext &ctx, ArcLinearization &lin) {
-    const int S = ctx.layout.shared();
-    lin.N_aa.setZero();
-    lin.N_as = Eigen::MatrixXd::Zero(9, S);
+void reset_normals(const UnknownLayout &layout, ArcLinearization &lin) {
+    const int B = layout.arc_block(), S = layout.shared();
+    lin.N_aa = Eigen::MatrixXd::Zero(B, B);
+    lin.N_as = Eigen::MatrixXd::Zero(B, S);
     lin.N_ss = Eigen::MatrixXd::Zero(S, S);
-    lin.n_a.setZero();
+    lin.n_a = Eigen::VectorXd::Zero(B);
     lin.n_s = Eigen::VectorXd::Zero(S);
     lin.ltpl = 0.0;
     lin.observations = 0;
+}
+
+} // namespace
+
+nav::ImuErrors arc_errors(const Estimate &est, const UnknownLayout &layout, int k) {
+    nav::ImuErrors e = est.errors;
+    if (layout.arc_biases) {
+        const auto &b = est.arc_bias[static_cast<std::size_t>(k)];
+        e.accel_bias_mps2 = b.head<3>();
+        e.gyro_bias_radps = b.tail<3>();
+    }
+    return e;
+}
+
+void accumulate_rows(const PassContext &ctx, ArcLinearization &lin) {
+    reset_normals(ctx.layout, lin);
     for (const ObservationRow &row : lin.rows) {
         if (!ctx.rejected[row.dgps_index]) {
             accumulate(lin, row);
@@ -214,18 +237,15 @@ void accumulate_rows(const PassContext &ctx, ArcLinearization &lin) {
 ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Estimate &est, int arc_index,
                                const OutputRequest *output) {
     const UnknownLayout &layout = ctx.layout;
-    const int S = layout.shared();
     const auto &imu = ctx.input.imu;
     const auto &dgps = ctx.input.dgps;
 
     ArcLinearization lin;
-    lin.N_as = Eigen::MatrixXd::Zero(9, S);
-    lin.N_ss = Eigen::MatrixXd::Zero(S, S);
-    lin.n_s = Eigen::VectorXd::Zero(S);
+    reset_normals(layout, lin);
 
     nav::NavState x0 = est.arc_initial[static_cast<std::size_t>(arc_index)];
     x0.utime = arc.start_utime;
-    Copies c = make_copies(x0, est.errors, ctx.states_only ? 0 : layout.sensor_errors);
+    Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only);
 
     std::size_t j = arc.dgps_begin;
     // DGPS at the arc's start (first arc only): the initial states themselves.

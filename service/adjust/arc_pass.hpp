@@ -20,12 +20,17 @@ namespace geotraj::adjust {
 // The current values of all unknowns.
 struct Estimate {
     std::vector<nav::NavState> arc_initial; // initial state of each arc
-    nav::ImuErrors errors;
+    nav::ImuErrors errors;                  // the sensor errors (biases: of the first arc)
+    // With per-arc biases: accelerometer (m/s^2) then gyro (rad/s) biases of each arc.
+    std::vector<Eigen::Matrix<double, 6, 1>> arc_bias;
     Eigen::Vector3d lever_arm_b = Eigen::Vector3d::Zero();
 };
 
+// The sensor errors in force during arc k.
+nav::ImuErrors arc_errors(const Estimate &est, const UnknownLayout &layout, int k);
+
 // One DGPS epoch linearized: misclosure l = observed - computed, design rows A over
-// (arc's 9, shared), weights w = 1/sigma^2; dim = 3 (position) or 6 (with velocity).
+// (arc block, shared), weights w = 1/sigma^2; dim = 3 (position) or 6 (with velocity).
 struct ObservationRow {
     std::size_t dgps_index = 0;
     int dim = 3;
@@ -36,16 +41,16 @@ struct ObservationRow {
 
 struct ArcLinearization {
     // Contributions of the arc's DGPS observations: N = A^T P A, n = A^T P l, l^T P l.
-    Matrix9d N_aa = Matrix9d::Zero();
+    Eigen::MatrixXd N_aa;
     Eigen::MatrixXd N_as;
     Eigen::MatrixXd N_ss;
-    Vector9d n_a = Vector9d::Zero();
+    Eigen::VectorXd n_a;
     Eigen::VectorXd n_s;
     double ltpl = 0.0;
     int64_t observations = 0;
     std::vector<ObservationRow> rows;
 
-    // The state at the end of the arc and d(end)/d(arc unknowns, shared unknowns).
+    // The state at the end of the arc and d(end)/d(arc block, shared unknowns), 9 x (B + S).
     nav::NavState end_state;
     Eigen::Matrix<double, 9, Eigen::Dynamic> J_end;
 
@@ -56,7 +61,7 @@ struct ArcLinearization {
 
 // What the output pass needs to turn each epoch into a TrajectoryEpoch.
 struct OutputRequest {
-    const Eigen::MatrixXd *covariance = nullptr;   // joint covariance of (arc's 9, shared)
+    const Eigen::MatrixXd *covariance = nullptr;   // joint covariance of (arc block, shared)
     const ArcLinearization *previous = nullptr;    // for the within-arc process noise
     int64_t interval_us = 0;                       // 0 = every IMU sample
     bool include_start = false;                    // also output the arc's initial state

@@ -47,9 +47,9 @@ double min_eigenvalue(const Eigen::MatrixXd &m) {
     return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m, Eigen::EigenvaluesOnly).eigenvalues()[0];
 }
 
-std::vector<std::string> arc_names() {
+std::vector<std::string> arc_names(int block) {
     std::vector<std::string> n;
-    for (int i = 0; i < kArcStates; ++i) {
+    for (int i = 0; i < block; ++i) {
         n.push_back(arc_state_name(i));
     }
     return n;
@@ -58,26 +58,30 @@ std::vector<std::string> arc_names() {
 } // namespace
 
 NormalSystem::NormalSystem(const UnknownLayout &layout)
-    : layout_(layout), diag_(static_cast<std::size_t>(layout.arcs), Matrix9d::Zero()),
-      lower_(static_cast<std::size_t>(std::max(layout.arcs - 1, 0)), Matrix9d::Zero()),
-      border_(static_cast<std::size_t>(layout.arcs), Eigen::MatrixXd::Zero(9, layout.shared())),
+    : layout_(layout),
+      diag_(static_cast<std::size_t>(layout.arcs), Eigen::MatrixXd::Zero(layout.arc_block(), layout.arc_block())),
+      lower_(static_cast<std::size_t>(std::max(layout.arcs - 1, 0)),
+             Eigen::MatrixXd::Zero(layout.arc_block(), layout.arc_block())),
+      border_(static_cast<std::size_t>(layout.arcs), Eigen::MatrixXd::Zero(layout.arc_block(), layout.shared())),
       shared_(Eigen::MatrixXd::Zero(layout.shared(), layout.shared())),
-      rhs_arc_(static_cast<std::size_t>(layout.arcs), Vector9d::Zero()),
+      rhs_arc_(static_cast<std::size_t>(layout.arcs), Eigen::VectorXd::Zero(layout.arc_block())),
       rhs_shared_(Eigen::VectorXd::Zero(layout.shared())) {}
 
 Eigen::MatrixXd NormalSystem::Covariance::joint(int k) const {
     const auto S = shared.rows();
-    Eigen::MatrixXd J(9 + S, 9 + S);
-    J.topLeftCorner(9, 9) = arc[static_cast<std::size_t>(k)];
-    J.topRightCorner(9, S) = arc_shared[static_cast<std::size_t>(k)];
-    J.bottomLeftCorner(S, 9) = arc_shared[static_cast<std::size_t>(k)].transpose();
+    const auto B = arc[static_cast<std::size_t>(k)].rows();
+    Eigen::MatrixXd J(B + S, B + S);
+    J.topLeftCorner(B, B) = arc[static_cast<std::size_t>(k)];
+    J.topRightCorner(B, S) = arc_shared[static_cast<std::size_t>(k)];
+    J.bottomLeftCorner(S, B) = arc_shared[static_cast<std::size_t>(k)].transpose();
     J.bottomRightCorner(S, S) = shared;
     return J;
 }
 
 double NormalSystem::Covariance::std(const UnknownLayout &layout, int i) const {
     if (i < layout.shared_offset()) {
-        return std::sqrt(std::max(arc[static_cast<std::size_t>(i / 9)](i % 9, i % 9), 0.0));
+        const int B = layout.arc_block();
+        return std::sqrt(std::max(arc[static_cast<std::size_t>(i / B)](i % B, i % B), 0.0));
     }
     const int s = i - layout.shared_offset();
     return std::sqrt(std::max(shared(s, s), 0.0));
@@ -86,13 +90,16 @@ double NormalSystem::Covariance::std(const UnknownLayout &layout, int i) const {
 NormalSystem::Solution NormalSystem::solve(double lambda, bool with_covariance) const {
     const int K = layout_.arcs;
     const int S = layout_.shared();
+    const int Bn = layout_.arc_block();
     const auto Ku = static_cast<std::size_t>(K);
+    using Eigen::MatrixXd;
+    using Eigen::VectorXd;
 
     // Jacobi scaling to a unit diagonal, so that one threshold judges every unknown and
     // the Levenberg-Marquardt term lambda diag(N) becomes lambda I.
-    std::vector<Vector9d> sa(Ku);
+    std::vector<VectorXd> sa(Ku, VectorXd(Bn));
     for (std::size_t k = 0; k < Ku; ++k) {
-        for (int i = 0; i < 9; ++i) {
+        for (int i = 0; i < Bn; ++i) {
             const double d = diag_[k](i, i);
             if (!(d > 0.0) || !std::isfinite(d)) {
                 throw AdjustError("the normal equations are singular in arc " + std::to_string(k) + ": " +
@@ -111,26 +118,26 @@ NormalSystem::Solution NormalSystem::solve(double lambda, bool with_covariance) 
         ss[i] = 1.0 / std::sqrt(d);
     }
     auto scaled_diag = [&](std::size_t k) {
-        Matrix9d m = sa[k].asDiagonal() * diag_[k] * sa[k].asDiagonal();
+        MatrixXd m = sa[k].asDiagonal() * diag_[k] * sa[k].asDiagonal();
         m.diagonal().array() += lambda;
         return m;
     };
 
     // Block Cholesky of the tridiagonal part: M_0 = D_0, G_k = E_k L_k^-T,
     // M_(k+1) = D_(k+1) - G_k G_k^T, L_k = chol(M_k).
-    std::vector<Matrix9d> L(Ku), G(Ku);
+    std::vector<MatrixXd> L(Ku), G(Ku);
     for (std::size_t k = 0; k < Ku; ++k) {
-        Matrix9d M = scaled_diag(k);
+        MatrixXd M = scaled_diag(k);
         if (k > 0) {
             M -= G[k - 1] * G[k - 1].transpose();
         }
-        Eigen::LLT<Matrix9d> llt(M);
+        Eigen::LLT<MatrixXd> llt(M);
         if (llt.info() != Eigen::Success || min_eigenvalue(M) < kSingular) {
-            throw_unobservable(M, arc_names(), " in arc " + std::to_string(k));
+            throw_unobservable(M, arc_names(Bn), " in arc " + std::to_string(k));
         }
         L[k] = llt.matrixL();
         if (k + 1 < Ku) {
-            const Matrix9d E = sa[k + 1].asDiagonal() * lower_[k] * sa[k].asDiagonal();
+            const MatrixXd E = sa[k + 1].asDiagonal() * lower_[k] * sa[k].asDiagonal();
             // G = E L^-T  <=>  L G^T = E^T
             G[k] = L[k].triangularView<Eigen::Lower>().solve(E.transpose()).transpose();
         }
@@ -192,7 +199,7 @@ NormalSystem::Solution NormalSystem::solve(double lambda, bool with_covariance) 
         if (S > 0) {
             xa -= Y[k] * xs;
         }
-        sol.dy.segment<9>(static_cast<Eigen::Index>(9 * k)) = sa[k].cwiseProduct(xa);
+        sol.dy.segment(static_cast<Eigen::Index>(Bn) * static_cast<Eigen::Index>(k), Bn) = sa[k].cwiseProduct(xa);
     }
     sol.dy.tail(S) = ss.cwiseProduct(xs);
 
@@ -203,10 +210,11 @@ NormalSystem::Solution NormalSystem::solve(double lambda, bool with_covariance) 
         cov.shared = ss.asDiagonal() * Sinv * ss.asDiagonal();
         // Diagonal blocks of A^-1 by the Takahashi recursion on the Cholesky factor:
         // X_kk = L_k^-T (I + G_k^T X_(k+1)(k+1) G_k) L_k^-1.
-        std::vector<Matrix9d> X(Ku);
+        std::vector<MatrixXd> X(Ku);
+        const MatrixXd I = MatrixXd::Identity(Bn, Bn);
         for (std::size_t kk = Ku; kk-- > 0;) {
-            const Matrix9d Linv = L[kk].triangularView<Eigen::Lower>().solve(Matrix9d::Identity());
-            Matrix9d inner = Matrix9d::Identity();
+            const MatrixXd Linv = L[kk].triangularView<Eigen::Lower>().solve(I);
+            MatrixXd inner = I;
             if (kk + 1 < Ku) {
                 inner += G[kk].transpose() * X[kk + 1] * G[kk];
             }
@@ -215,8 +223,8 @@ NormalSystem::Solution NormalSystem::solve(double lambda, bool with_covariance) 
         cov.arc.resize(Ku);
         cov.arc_shared.resize(Ku);
         for (std::size_t k = 0; k < Ku; ++k) {
-            Matrix9d Xk = X[k];
-            Eigen::MatrixXd Xks = Eigen::MatrixXd::Zero(9, S);
+            MatrixXd Xk = X[k];
+            MatrixXd Xks = MatrixXd::Zero(Bn, S);
             if (S > 0) {
                 Xk += Y[k] * Sinv * Y[k].transpose();
                 Xks = -Y[k] * Sinv;

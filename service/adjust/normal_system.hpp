@@ -1,9 +1,10 @@
 // The normal equations of the paper's eq. (12), N dy = n with N = A^T P A, n = A^T P l,
-// in the structure the arcs give them: block tridiagonal in the arcs' 9 x 9 blocks (DGPS
+// in the structure the arcs give them: block tridiagonal in the arcs' B x B blocks (DGPS
 // observations on the diagonal, continuity between neighbours) plus a dense border of the
 // shared unknowns (sensor errors, lever arm). Solved by block Cholesky of the tridiagonal
 // part and the Schur complement on the border, never forming a dense matrix of the mission:
-// O(K 9^3 + K 9^2 S + S^3) for K arcs and S shared unknowns.
+// O(K B^3 + K B^2 S + S^3) for K arcs of B unknowns (9, or 15 with per-arc biases) and S
+// shared unknowns.
 #pragma once
 
 #include "service/adjust/unknowns.hpp"
@@ -18,19 +19,19 @@ class NormalSystem {
 public:
     explicit NormalSystem(const UnknownLayout &layout);
 
-    Matrix9d &diag(int k) { return diag_[static_cast<std::size_t>(k)]; }
-    Matrix9d &lower(int k) { return lower_[static_cast<std::size_t>(k)]; } // block (k+1, k)
+    Eigen::MatrixXd &diag(int k) { return diag_[static_cast<std::size_t>(k)]; }
+    Eigen::MatrixXd &lower(int k) { return lower_[static_cast<std::size_t>(k)]; }   // block (k+1, k)
     Eigen::MatrixXd &border(int k) { return border_[static_cast<std::size_t>(k)]; } // (k, shared)
     Eigen::MatrixXd &shared() { return shared_; }
-    Vector9d &rhs_arc(int k) { return rhs_arc_[static_cast<std::size_t>(k)]; }
+    Eigen::VectorXd &rhs_arc(int k) { return rhs_arc_[static_cast<std::size_t>(k)]; }
     Eigen::VectorXd &rhs_shared() { return rhs_shared_; }
 
     const UnknownLayout &layout() const { return layout_; }
 
     // Joint covariance blocks of N^-1 that the trajectory and the statistics need.
     struct Covariance {
-        std::vector<Matrix9d> arc;                // Sigma_kk
-        std::vector<Eigen::MatrixXd> arc_shared;  // Sigma_ks, 9 x S
+        std::vector<Eigen::MatrixXd> arc;        // Sigma_kk, B x B
+        std::vector<Eigen::MatrixXd> arc_shared; // Sigma_ks, B x S
         Eigen::MatrixXd shared;                   // Sigma_ss
         // [[Sigma_kk, Sigma_ks], [Sigma_sk, Sigma_ss]]
         Eigen::MatrixXd joint(int k) const;
@@ -50,11 +51,11 @@ public:
 
 private:
     UnknownLayout layout_;
-    std::vector<Matrix9d> diag_;
-    std::vector<Matrix9d> lower_;
+    std::vector<Eigen::MatrixXd> diag_;
+    std::vector<Eigen::MatrixXd> lower_;
     std::vector<Eigen::MatrixXd> border_;
     Eigen::MatrixXd shared_;
-    std::vector<Vector9d> rhs_arc_;
+    std::vector<Eigen::VectorXd> rhs_arc_;
     Eigen::VectorXd rhs_shared_;
 };
 

@@ -38,6 +38,13 @@ struct EstimatedParameter {
     std::string unit;
 };
 
+// The biases of one arc (per-arc bias model): accelerometer m/s^2, then gyro rad/s.
+struct ArcBias {
+    int64_t start_utime = 0;
+    Eigen::Matrix<double, 6, 1> value = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> std = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
 struct AdjustSummary {
     bool converged = false;
     int iterations = 0;
@@ -71,7 +78,8 @@ struct AdjustResult {
     std::vector<DgpsResidual> residuals;
     nav::ImuErrors sensor_errors;
     Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();
-    std::vector<EstimatedParameter> parameters; // sensor errors, then lever arm (if estimated)
+    std::vector<EstimatedParameter> parameters; // sensor errors in their fixed order, then lever arm
+    std::vector<ArcBias> arc_biases;            // per-arc biases over time (per-arc bias model)
 };
 
 } // namespace geotraj::adjust

@@ -14,14 +14,20 @@ constexpr std::array<const char *, 9> kStateNames = {
     "velocity down",  "attitude north (roll/pitch)", "attitude east (roll/pitch)", "attitude down (heading)"};
 }
 
-std::string arc_state_name(int component) { return kStateNames.at(static_cast<std::size_t>(component)); }
+std::string arc_state_name(int component) {
+    if (component >= kArcStates) {
+        return nav::imu_error_names(nav::ImuErrorSet::Full).at(static_cast<std::size_t>(component - kArcStates));
+    }
+    return kStateNames.at(static_cast<std::size_t>(component));
+}
 
 std::string shared_name(const UnknownLayout &layout, int shared_index) {
-    if (shared_index < layout.sensor_errors) {
-        return nav::imu_error_names(nav::ImuErrorSet::Full).at(static_cast<std::size_t>(shared_index));
+    const int m = layout.shared_param(shared_index);
+    if (m >= 0) {
+        return nav::imu_error_names(nav::ImuErrorSet::Full).at(static_cast<std::size_t>(m));
     }
     static const std::array<const char *, 3> kLever = {"lever_arm_x", "lever_arm_y", "lever_arm_z"};
-    return kLever.at(static_cast<std::size_t>(shared_index - layout.sensor_errors));
+    return kLever.at(static_cast<std::size_t>(shared_index - layout.shared_sensor_errors()));
 }
 
 double arc_state_step(int component) {

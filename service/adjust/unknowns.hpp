@@ -27,18 +27,32 @@ using Matrix9d = Eigen::Matrix<double, 9, 9>;
 
 struct UnknownLayout {
     int arcs = 1;
-    int sensor_errors = 0; // count of the configured ImuErrorSet
+    int sensor_errors = 0;  // count of the configured ImuErrorSet
+    bool arc_biases = false; // the 6 biases are per arc (tied by continuity), not shared
     bool lever_arm = false;
 
-    int shared() const { return sensor_errors + (lever_arm ? 3 : 0); }
-    int total() const { return kArcStates * arcs + shared(); }
-    int arc_offset(int k) const { return kArcStates * k; }
-    int shared_offset() const { return kArcStates * arcs; }
-    int lever_arm_offset() const { return sensor_errors; } // within the shared block
+    // Unknowns of one arc: its 9 initial values, then (with arc_biases) the accelerometer
+    // and gyro biases of the arc.
+    int arc_block() const { return kArcStates + (arc_biases ? 6 : 0); }
+    // Sensor errors in the shared block: all of them, or those after the biases.
+    int shared_sensor_errors() const { return sensor_errors - (arc_biases ? 6 : 0); }
+    int shared() const { return shared_sensor_errors() + (lever_arm ? 3 : 0); }
+    int total() const { return arc_block() * arcs + shared(); }
+    int arc_offset(int k) const { return arc_block() * k; }
+    int shared_offset() const { return arc_block() * arcs; }
+    int lever_arm_offset() const { return shared_sensor_errors(); } // within the shared block
+    // The column of sensor-error parameter m in one arc's local columns (arc block, then shared).
+    int local_param_column(int m) const {
+        return arc_biases && m < 6 ? kArcStates + m : arc_block() + m - (arc_biases ? 6 : 0);
+    }
+    // The sensor-error parameter of a shared index (-1 for the lever arm).
+    int shared_param(int shared_index) const {
+        return shared_index < shared_sensor_errors() ? shared_index + (arc_biases ? 6 : 0) : -1;
+    }
 };
 
 // Names of the unknowns for messages: "arc 3 position north", "gyro_bias_z", "lever_arm_x".
-std::string arc_state_name(int component);
+std::string arc_state_name(int component); // 0..8 initial values, 9..14 the arc's biases
 std::string shared_name(const UnknownLayout &layout, int shared_index);
 
 // Perturbation sizes of the numerical design matrix (paper §3.2, eq. 13-14). Each is large

@@ -12,33 +12,83 @@ namespace {
 
 // Earth quantities at one position and velocity, computed with one sin/cos of latitude.
 struct EarthTerms {
-    double M_plus_h; // M + h, m
-    double N_plus_h; // N + h, m
+    double lat;              // where they were evaluated, rad
+    double h;                // m
+    double sin_lat;
     double cos_lat;
+    double M_plus_h;         // M + h, m
+    double N_plus_h;         // N + h, m
+    double dM_dlat;          // dM/dlat, m/rad
+    double dN_dlat;          // dN/dlat, m/rad
+    double dgamma_dlat;      // d(gamma)/d(lat), m/s^2/rad
+    double dgamma_dh;        // d(gamma)/dh, 1/s^2
     Eigen::Vector3d w_ie_n;  // earth rate in n, rad/s (Groves eq. 5.41)
     Eigen::Vector3d w_en_n;  // transport rate in n, rad/s (Groves eq. 5.44)
     Eigen::Vector3d gamma_n; // normal gravity (0, 0, gamma), m/s^2 (TR8350.2 eq. 4-1, 4-3)
 };
 
+// w_en^n = (v_e/(N+h), -v_n/(M+h), -v_e tan lat/(N+h))  (Groves eq. 5.44)
+Eigen::Vector3d transport_rate(const EarthTerms &t, const Eigen::Vector3d &vel_n) {
+    const double inv_Nh = 1.0 / t.N_plus_h;
+    return {vel_n.y() * inv_Nh, -vel_n.x() / t.M_plus_h, -vel_n.y() * inv_Nh * t.sin_lat / t.cos_lat};
+}
+
 EarthTerms earth_terms(double lat, double h, const Eigen::Vector3d &vel_n) {
+    using namespace wgs84;
     const double sl = std::sin(lat), cl = std::cos(lat);
     const double s2 = sl * sl;
-    const double w2 = 1.0 - wgs84::kE2 * s2;
+    const double w2 = 1.0 - kE2 * s2;
     const double inv_w = 1.0 / std::sqrt(w2);
     EarthTerms t;
-    const double N = wgs84::kA * inv_w;                      // Groves eq. 2.106
-    const double M = N * (1.0 - wgs84::kE2) * inv_w * inv_w; // Groves eq. 2.105
+    t.lat = lat;
+    t.h = h;
+    t.sin_lat = sl;
+    t.cos_lat = cl;
+    const double N = kA * inv_w;                      // Groves eq. 2.106
+    const double M = N * (1.0 - kE2) * inv_w * inv_w; // Groves eq. 2.105
     t.M_plus_h = M + h;
     t.N_plus_h = N + h;
-    t.cos_lat = cl;
-    const double inv_Nh = 1.0 / t.N_plus_h;
-    t.w_ie_n = {wgs84::kOmegaIe * cl, 0.0, -wgs84::kOmegaIe * sl};
-    t.w_en_n = {vel_n.y() * inv_Nh, -vel_n.x() / t.M_plus_h, -vel_n.y() * inv_Nh * sl / cl};
-    const double gamma0 = wgs84::kGammaE * (1.0 + wgs84::kSomiglianaK * s2) * inv_w;
-    const double gamma = gamma0 * (1.0 - 2.0 / wgs84::kA * (1.0 + wgs84::kF + wgs84::kM - 2.0 * wgs84::kF * s2) * h +
-                                   3.0 * h * h / (wgs84::kA * wgs84::kA));
-    t.gamma_n = {0.0, 0.0, gamma};
+    // dN/dlat = N e^2 sin cos / w^2, dM/dlat = 3 M e^2 sin cos / w^2 (derivatives of eq. 2.105-2.106)
+    t.dN_dlat = N * kE2 * sl * cl * inv_w * inv_w;
+    t.dM_dlat = 3.0 * M * kE2 * sl * cl * inv_w * inv_w;
+    t.w_ie_n = {kOmegaIe * cl, 0.0, -kOmegaIe * sl};
+    t.w_en_n = transport_rate(t, vel_n);
+    // gamma = gamma_0(lat) H(lat, h), TR8350.2 eq. 4-1 and 4-3
+    const double gamma0 = kGammaE * (1.0 + kSomiglianaK * s2) * inv_w;
+    const double H = 1.0 - 2.0 / kA * (1.0 + kF + kM - 2.0 * kF * s2) * h + 3.0 * h * h / (kA * kA);
+    t.gamma_n = {0.0, 0.0, gamma0 * H};
+    // derivatives for the copies in lockstep (d sin^2/dlat = 2 sin cos)
+    const double ds2 = 2.0 * sl * cl;
+    const double dgamma0 = kGammaE * (kSomiglianaK * ds2 * inv_w + (1.0 + kSomiglianaK * s2) * 0.5 * kE2 * ds2 *
+                                                                       inv_w * inv_w * inv_w);
+    const double dH_dlat = 4.0 * kF * ds2 * h / kA;
+    t.dgamma_dlat = dgamma0 * H + gamma0 * dH_dlat;
+    t.dgamma_dh = gamma0 * (-2.0 / kA * (1.0 + kF + kM - 2.0 * kF * s2) + 6.0 * h / (kA * kA));
     return t;
+}
+
+// The earth terms at a position within metres of where `ref` was evaluated, by first-order
+// expansion (no trigonometry): the perturbed copies of the numerical design matrix stay
+// within a few metres of the nominal run, where the neglected second-order terms are below
+// 1e-12 of the values.
+EarthTerms earth_terms_near(const EarthTerms &ref, double lat, double h, const Eigen::Vector3d &vel_n) {
+    const double dlat = lat - ref.lat, dh = h - ref.h;
+    EarthTerms t = ref;
+    t.lat = lat;
+    t.h = h;
+    t.sin_lat = ref.sin_lat + ref.cos_lat * dlat;
+    t.cos_lat = ref.cos_lat - ref.sin_lat * dlat;
+    t.M_plus_h = ref.M_plus_h + ref.dM_dlat * dlat + dh;
+    t.N_plus_h = ref.N_plus_h + ref.dN_dlat * dlat + dh;
+    t.w_ie_n = {wgs84::kOmegaIe * t.cos_lat, 0.0, -wgs84::kOmegaIe * t.sin_lat};
+    t.w_en_n = transport_rate(t, vel_n);
+    t.gamma_n.z() = ref.gamma_n.z() + ref.dgamma_dlat * dlat + ref.dgamma_dh * dh;
+    return t;
+}
+
+// Copies farther than this from the reference get their own full earth terms.
+bool near(const EarthTerms &ref, double lat, double h) {
+    return std::abs(lat - ref.lat) < 1e-5 && std::abs(h - ref.h) < 100.0;
 }
 
 // The part of a two-sample step that depends only on the body-frame increments (this
@@ -81,8 +131,10 @@ Eigen::Quaterniond attitude_update(const Eigen::Quaterniond &q_bn, const Eigen::
     return q;
 }
 
-// Two-sample mechanization step with the body increment already formed.
-void step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b) {
+// Two-sample mechanization step with the body increment already formed. With a reference,
+// the earth terms are expanded about it (see earth_terms_near); the terms used are returned.
+EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b,
+                           const EarthTerms *ref = nullptr) {
     const double dt = in.dt_s;
     const NavState &x0 = s.nav;
 
@@ -96,7 +148,8 @@ void step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b) {
         lat_mid += 0.5 * (x0.pos.lat_rad - s.nav_prev.pos.lat_rad);
         h_mid += 0.5 * (x0.pos.h_m - s.nav_prev.pos.h_m);
     }
-    const EarthTerms tm = earth_terms(lat_mid, h_mid, vel_mid);
+    const EarthTerms tm = ref != nullptr && near(*ref, lat_mid, h_mid) ? earth_terms_near(*ref, lat_mid, h_mid, vel_mid)
+                                                                        : earth_terms(lat_mid, h_mid, vel_mid);
 
     // Rotation of the n-frame over the interval, zeta = (w_ie + w_en) dt (Groves eq. 5.74).
     const Eigen::Vector3d zeta = (tm.w_ie_n + tm.w_en_n) * dt;
@@ -120,6 +173,7 @@ void step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b) {
 
     s.nav_prev = x0;
     s.nav = x1;
+    return tm;
 }
 
 // The paper's eq. (5)-(6): from x_(i-2) = s.nav_prev and x_(i-1) = s.nav to x_i.
@@ -215,15 +269,21 @@ void mechanize_lockstep(std::span<InsState> states, std::span<const ImuErrors> e
     }
     // Copies with the same errors as their predecessor (e.g. the initial-value perturbations
     // of the design matrix) reuse its corrected sample and body increment.
+    // All copies expand the earth terms about those of copy 0.
     ImuSample corrected;
     BodyIncrement body;
+    EarthTerms ref{};
     for (std::size_t k = 0; k < states.size(); ++k) {
         InsState &s = states[k];
         if (k == 0 || !same_body_input(s, errors[k], states[k - 1], errors[k - 1])) {
             corrected = remove_imu_errors(raw, errors[k]);
             body = body_increment(corrected, s.prev_dtheta_b, s.prev_dvel_b);
         }
-        step_two_sample(s, corrected, body);
+        if (k == 0) {
+            ref = step_two_sample(s, corrected, body);
+        } else {
+            step_two_sample(s, corrected, body, &ref);
+        }
         finish(s, corrected);
     }
 }

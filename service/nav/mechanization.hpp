@@ -9,14 +9,19 @@
 //  * PaperSimpson: the paper's eq. (5)-(6) (after Jekeli 2001 §4.3): velocity by Simpson's
 //    rule over two sample intervals, i-2 -> i, with the earth terms at i-2; position by the
 //    midpoint (leapfrog) rule with the velocity at i-1. Attitude uses the same quaternion
-//    update as TwoSample.
+//    update as TwoSample (coning-corrected body rotation, n-frame rotation from the earth
+//    terms at i-1).
 //
-// MEASURE-ME: figures below to be replaced by measured values
-//   10-minute survey flight, two 180-deg turns, 200 Hz, max error over the flight:
-//     TwoSample     pos 0.11 mm, vel 0.0048 mm/s, att 1.7e-09 rad
-//     PaperSimpson  pos 1.7 mm, vel 0.0085 mm/s, att 1.7e-09 rad
-//   gnss-ins-sim dev-southern-ew, 508 s, 100 Hz, position error at the end:
-//     TwoSample 0.25 m, PaperSimpson 0.25 m (both at the simulator's own 0.254 m floor)
+// Measured on noise-free simulated data, started from the true state (the tests
+// tests/nav/mechanization_test.cpp and mechanization_flight_test.cpp print these):
+//   10-minute survey flight, two 180-deg turns, 200 Hz (this project's simulator), max error:
+//     TwoSample     pos 1.0e-5 m, vel 1.3e-8 m/s, att 1.9e-11 rad
+//     PaperSimpson  pos 4.0e-2 m, vel 1.4e-4 m/s, att 5.5e-8 rad (first order in dt: the earth
+//                   terms held at i-2 over two intervals; 9 cm at 100 Hz, 9 mm at 1 kHz)
+//   stationary, 1 h at 100 Hz: TwoSample 3.3e-5 m, PaperSimpson 1.3e-6 m, both 2e-13 rad
+//   gnss-ins-sim dev-southern-ew, 508 s at 100 Hz (a third-party simulator whose own
+//   discretization leaves 0.254 m): TwoSample 0.256 m at the end (as the data set's
+//   independent mechanization), PaperSimpson 0.212 m; attitude 2.8e-5 / 2.2e-5 deg
 // so TwoSample is the default.
 #pragma once
 
@@ -50,7 +55,10 @@ void mechanize(InsState &s, const ImuSample &raw, const ImuErrors &errors, Schem
 
 // Advances many states in lockstep by the same raw sample, copy k corrected with errors[k]
 // (errors.size() == states.size()). The raw sample is read once, not copied per state;
-// this is the inner loop of the numerical design matrix (paper §3.2).
+// this is the inner loop of the numerical design matrix (paper §3.2). Copies that share
+// copy k-1's errors share its corrected increments; copies within ~60 m of copy 0 expand the
+// earth terms (gravity, earth and transport rate) about copy 0's instead of evaluating them,
+// which agrees with separate steps to ~1e-12 relative.
 void mechanize_lockstep(std::span<InsState> states, std::span<const ImuErrors> errors, const ImuSample &raw,
                         Scheme scheme = Scheme::TwoSample);
 

@@ -246,18 +246,23 @@ TEST_F(NavigationFlight, S6ConvergenceBasin) {
     }
 }
 
-// S7: the lever arm estimated after a flight with turns.
+// S7: the lever arm estimated after a flight with turns. Its vertical component shows only
+// in the turns (bank moves the antenna sideways by l_z sin(roll)), so its std falls with
+// the number of turns: 4 cm after 3 turns, 2 cm after 11; this flight has 11 (1 h, 12 lines).
 TEST(AdjustAccuracy, S7LeverArm) {
     const Eigen::Vector3d lever(0.45, -0.30, -1.25);
     nav::DgpsSimConfig d = dgps_1hz(72);
     d.lever_arm_b_m = lever;
-    const Flight f = test::simulate_flight(test::survey_plan(1800.0, 4), navigation_imu(), d);
+    const Flight f = test::simulate_flight(test::survey_plan(3600.0, 12), navigation_imu(), d);
     adjust::AdjustConfig cfg = navigation_config();
     cfg.estimate_lever_arm = true;
+    cfg.arc_length_s = 30.0;
     const Solved r = run(f, cfg, "S7");
     const Eigen::Vector3d est = r.result.lever_arm_m;
-    std::printf("S7: lever arm %.4f %.4f %.4f m (true %.4f %.4f %.4f), error %.4f m\n", est.x(), est.y(), est.z(),
-                lever.x(), lever.y(), lever.z(), (est - lever).norm());
+    const auto &p = r.result.parameters;
+    std::printf("S7: lever arm %.4f %.4f %.4f m +- %.4f %.4f %.4f (true %.4f %.4f %.4f), error %.4f m\n", est.x(),
+                est.y(), est.z(), p[p.size() - 3].std, p[p.size() - 2].std, p[p.size() - 1].std, lever.x(), lever.y(),
+                lever.z(), (est - lever).norm());
     for (int i = 0; i < 3; ++i) {
         EXPECT_LE(std::abs(est[i] - lever[i]), 0.02) << "axis " << i;
     }

@@ -4,3 +4,7 @@ find_package(benchmark REQUIRED)
 add_executable(mechanization_bench mechanization_bench.cpp)
 target_link_libraries(mechanization_bench PRIVATE geotraj_nav benchmark::benchmark)
 geotraj_target_settings(mechanization_bench)
+
+add_executable(adjust_bench adjust_bench.cpp)
+target_link_libraries(adjust_bench PRIVATE geotraj_adjust benchmark::benchmark)
+geotraj_target_settings(adjust_bench)

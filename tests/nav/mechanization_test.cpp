@@ -108,10 +108,18 @@ TEST(Mechanization, LockstepEqualsSingleSteps) {
             }
         }
     }
-    for (int k = 0; k < 5; ++k) {
-        EXPECT_EQ(many[k].nav.pos.lat_rad, single[k].nav.pos.lat_rad);
-        EXPECT_EQ(many[k].nav.vel_n, single[k].nav.vel_n);
-        EXPECT_EQ(many[k].nav.q_bn.coeffs(), single[k].nav.q_bn.coeffs());
+    // Copy 0 is computed exactly as a single step; the others expand the earth terms about it.
+    EXPECT_EQ(many[0].nav.pos.lat_rad, single[0].nav.pos.lat_rad);
+    EXPECT_EQ(many[0].nav.vel_n, single[0].nav.vel_n);
+    for (int k = 1; k < 5; ++k) {
+        const auto e = geotraj::test::nav_error(many[k].nav, single[k].nav);
+        EXPECT_LT(e.pos_ned_m.norm(), 1e-9) << k;
+        EXPECT_LT(e.vel_ned_mps.norm(), 1e-11) << k;
+        EXPECT_LT(e.att_rad, 1e-13) << k;
+        // what the design matrix uses: the difference to copy 0, to 1e-8 of itself
+        const auto d_many = geotraj::test::nav_error(many[k].nav, many[0].nav);
+        const auto d_single = geotraj::test::nav_error(single[k].nav, single[0].nav);
+        EXPECT_LT((d_many.pos_ned_m - d_single.pos_ned_m).norm(), 1e-8 * d_single.pos_ned_m.norm()) << k;
     }
     // the copies really differ
     EXPECT_GT(std::abs(many[4].nav.pos.lat_rad - many[0].nav.pos.lat_rad), 1e-9);
