@@ -52,6 +52,7 @@ find_program(LCM_LOGPLAYER lcm-logplayer REQUIRED)
 
 # ---- layers (see ../shared/DESIGN.md, "Layout") -------------------------------
 add_subdirectory(lcmtypes)
+add_subdirectory(storage)
 add_subdirectory(service)
 
 # ---- tests --------------------------------------------------------------------

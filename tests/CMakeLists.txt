@@ -16,5 +16,6 @@ geotraj_test(lcmtypes_test lcmtypes/roundtrip_test.cpp)
 target_link_libraries(lcmtypes_test PRIVATE geotraj_lcmtypes)
 
 add_subdirectory(nav)
+add_subdirectory(storage)
 add_subdirectory(bench)
 add_subdirectory(adjust)

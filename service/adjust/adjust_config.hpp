@@ -36,8 +36,8 @@ struct AdjustConfig {
     // IMU noise densities for the continuity weights between arcs (and the within-arc std):
     // angle random walk rad/sqrt(s), velocity random walk m/s/sqrt(s), bias instability
     // (gyro rad/s, accel m/s^2) with its correlation time, s.
-    double arw_rad_per_sqrt_s = 8.7266e-7;   // 0.003 deg/sqrt(h)
-    double vrw_mps_per_sqrt_s = 5.0e-4;      // 0.03 m/s/sqrt(h)
+    double arw_rad_per_sqrt_s = 8.7266e-7;         // 0.003 deg/sqrt(h)
+    double vrw_mps_per_sqrt_s = 5.0e-4;            // 0.03 m/s/sqrt(h)
     double gyro_bias_instability_radps = 1.309e-7; // 0.027 deg/h
     double accel_bias_instability_mps2 = 1.5e-4;   // 15 mGal
     double bias_correlation_time_s = 14400.0;
@@ -46,10 +46,10 @@ struct AdjustConfig {
     // arm about lever_arm_m): weak constraints that keep parameters the flight does not excite
     // (e.g. the scale factor of an axis that never senses a force) at sensible values instead
     // of letting them wander; they barely touch well-observed ones.
-    double accel_bias_prior_mps2 = 0.05;  // 5000 mGal
-    double gyro_bias_prior_radps = 5e-4;  // 100 deg/h
-    double scale_prior = 0.01;            // 10000 ppm
-    double g_sens_prior = 1e-4;           // rad/s per m/s^2
+    double accel_bias_prior_mps2 = 0.05; // 5000 mGal
+    double gyro_bias_prior_radps = 5e-4; // 100 deg/h
+    double scale_prior = 0.01;           // 10000 ppm
+    double g_sens_prior = 1e-4;          // rad/s per m/s^2
     double lever_arm_prior_m = 2.0;
 
     // DGPS: multiply the given std by this factor; velocities used as observations if present.

@@ -83,14 +83,14 @@ template <typename Fn> void for_each_arc(int arcs, int threads, Fn fn) {
 class Adjuster {
 public:
     Adjuster(const PreparedInput &input, const AdjustConfig &config, std::vector<Arc> arcs, const ProgressLog &log)
-        : input_(input), config_(config), arcs_(std::move(arcs)), log_(log),
-          rejected_(input.dgps.size(), 0) {
+        : input_(input), config_(config), arcs_(std::move(arcs)), log_(log), rejected_(input.dgps.size(), 0) {
         layout_.arcs = static_cast<int>(arcs_.size());
         layout_.sensor_errors = nav::imu_error_count(config.sensor_errors);
         layout_.arc_biases = config.per_arc_biases && layout_.sensor_errors >= 6 && layout_.arcs > 1 &&
                              config.accel_bias_instability_mps2 > 0.0 && config.gyro_bias_instability_radps > 0.0;
         layout_.lever_arm = config.estimate_lever_arm;
-        threads_ = config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        threads_ =
+            config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     }
 
     const UnknownLayout &layout() const { return layout_; }
@@ -157,8 +157,8 @@ public:
     }
 
     // The output pass: the trajectory with std from the covariance of the final system.
-    std::vector<TrajectoryEpoch> output(const Estimate &est, const Linearized &lin,
-                                        const NormalSystem::Covariance &cov, double variance_scale) const {
+    std::vector<TrajectoryEpoch> output(const Estimate &est, const Linearized &lin, const NormalSystem::Covariance &cov,
+                                        double variance_scale) const {
         const auto t0 = Clock::now();
         const PassContext ctx{input_, config_, layout_, rejected_, false};
         std::vector<std::vector<TrajectoryEpoch>> parts(arcs_.size());
@@ -282,7 +282,8 @@ private:
             const double value = m >= 0 ? nav::imu_error_param(est.errors, m)
                                         : est.lever_arm_b[i - layout_.lever_arm_offset()] -
                                               config_.lever_arm_m[i - layout_.lever_arm_offset()];
-            constrain(sys.shared()(i, i), sys.rhs_shared()[i], value, m >= 0 ? prior_std(m) : config_.lever_arm_prior_m);
+            constrain(sys.shared()(i, i), sys.rhs_shared()[i], value,
+                      m >= 0 ? prior_std(m) : config_.lever_arm_prior_m);
         }
     }
 
@@ -392,19 +393,31 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
     return r;
 }
 
-// Standardized residuals of one observation row: w_i = v_i / sqrt(Qvv_ii),
+// Standardized residuals of one observation row: w_i = v_i / sqrt(Qvv_ii), and the test
+// statistic of the whole epoch T = v^T Qvv^-1 v (chi^2 with dim degrees of freedom), with
 // Qvv = P^-1 -/+ A Sigma A^T (minus for observations in the adjustment, plus for rejected
 // ones, whose residual is a prediction; Koch 1999 eq. 3.111, Teunissen 2000 §4.6).
-Eigen::Matrix<double, 6, 1> standardized(const ObservationRow &row, const Eigen::MatrixXd &joint, bool included) {
+struct EpochTest {
+    Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
+    double T = 0.0;
+};
+
+EpochTest epoch_test(const ObservationRow &row, const Eigen::MatrixXd &joint, bool included) {
     const int d = row.dim;
     const Eigen::MatrixXd A = row.A.topRows(d);
-    const Eigen::MatrixXd ASA = A * joint * A.transpose();
-    Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
-    for (int i = 0; i < d; ++i) {
-        const double q = 1.0 / row.w[i] + (included ? -ASA(i, i) : ASA(i, i));
-        w[i] = q > 0.0 ? -row.l[i] / std::sqrt(q) : 0.0;
+    Eigen::MatrixXd Q = A * joint * A.transpose();
+    if (included) {
+        Q = -Q;
     }
-    return w;
+    Q.diagonal() += row.w.head(d).cwiseInverse();
+    const Eigen::VectorXd v = -row.l.head(d);
+    EpochTest t;
+    for (int i = 0; i < d; ++i) {
+        t.w[i] = Q(i, i) > 0.0 ? v[i] / std::sqrt(Q(i, i)) : 0.0;
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(Q);
+    t.T = ldlt.info() == Eigen::Success && ldlt.isPositive() ? v.dot(ldlt.solve(v)) : t.w.head(d).squaredNorm();
+    return t;
 }
 
 } // namespace
@@ -502,11 +515,14 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     est = std::move(best.est);
     Linearized lin = std::move(best.lin);
     IterationResult it = best.it;
-    const double k_crit = normal_quantile(1.0 - config.outlier_alpha / 2.0);
+    // Outlier test per DGPS epoch: T ~ chi^2(dim) at significance outlier_alpha.
+    const double t_crit3 = chi2_quantile(1.0 - config.outlier_alpha, 3.0);
+    const double t_crit6 = chi2_quantile(1.0 - config.outlier_alpha, 6.0);
     const double mask_s = config.arc_length_s > 0.0 ? std::min(config.arc_length_s, 10.0) : 10.0;
     NormalSystem::Covariance cov;
-    std::vector<Eigen::Matrix<double, 6, 1>> w_all(in.dgps.size(), Eigen::Matrix<double, 6, 1>::Zero());
+    std::vector<EpochTest> tests(in.dgps.size());
     int rejection_iterations = 0;
+    bool reaccepted = false;
     for (int round = 0;; ++round) {
         if (round > 0) {
             it = iterate(adj, est, lin, config.max_iterations - rejection_iterations, config.convergence_tolerance);
@@ -515,43 +531,58 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
         }
         cov = adj.solve(lin, 0.0, true).covariance;
 
-        // w-test of every DGPS epoch
         struct Candidate {
-            double w;
+            double ratio; // T / critical value
             std::size_t j;
         };
-        std::vector<Candidate> cand;
+        std::vector<Candidate> cand, back;
         for (int k = 0; k < layout.arcs; ++k) {
             const Eigen::MatrixXd joint = cov.joint(k);
             for (const ObservationRow &row : lin.arcs[static_cast<std::size_t>(k)].rows) {
                 const bool included = !adj.rejected()[row.dgps_index];
-                w_all[row.dgps_index] = standardized(row, joint, included);
-                const double wmax = w_all[row.dgps_index].head(row.dim).cwiseAbs().maxCoeff();
-                if (included && wmax > k_crit) {
-                    cand.push_back({wmax, row.dgps_index});
+                tests[row.dgps_index] = epoch_test(row, joint, included);
+                const double ratio = tests[row.dgps_index].T / (row.dim == 3 ? t_crit3 : t_crit6);
+                if (included && ratio > 1.0) {
+                    cand.push_back({ratio, row.dgps_index});
+                } else if (!included && ratio < 1.0) {
+                    back.push_back({ratio, row.dgps_index});
                 }
             }
         }
-        if (cand.empty() || round >= config.max_rejection_rounds || !it.converged) {
+        if (!it.converged || round >= config.max_rejection_rounds) {
             break;
         }
-        // Reject the largest |w| first; an outlier inflates its neighbours' w, so skip
-        // candidates within mask_s of one rejected in this round.
-        std::sort(cand.begin(), cand.end(), [](const Candidate &a, const Candidate &b) { return a.w > b.w; });
-        std::vector<int64_t> taken;
-        for (const Candidate &c : cand) {
-            const int64_t t = in.dgps[c.j].utime;
-            const bool near = std::any_of(taken.begin(), taken.end(), [&](int64_t u) {
-                return std::abs(static_cast<double>(u - t)) * 1e-6 < mask_s;
-            });
-            if (!near) {
-                adj.rejected()[c.j] = 1;
-                taken.push_back(t);
+        if (cand.empty()) {
+            // Once no new outliers show, epochs rejected in an earlier round whose prediction now
+            // fits are taken back (a neighbouring outlier had made them look bad); once.
+            if (back.empty() || reaccepted) {
+                break;
             }
+            for (const Candidate &c : back) {
+                adj.rejected()[c.j] = 0;
+            }
+            reaccepted = true;
+            adj.log("re-accepted " + std::to_string(back.size()) + " DGPS epochs rejected earlier");
+        } else {
+            // Reject the largest statistic first; an outlier inflates its neighbours', so skip
+            // candidates within mask_s of one rejected in this round.
+            std::sort(cand.begin(), cand.end(),
+                      [](const Candidate &a, const Candidate &b) { return a.ratio > b.ratio; });
+            std::vector<int64_t> taken;
+            for (const Candidate &c : cand) {
+                const int64_t t = in.dgps[c.j].utime;
+                const bool near = std::any_of(taken.begin(), taken.end(), [&](int64_t u) {
+                    return std::abs(static_cast<double>(u - t)) * 1e-6 < mask_s;
+                });
+                if (!near) {
+                    adj.rejected()[c.j] = 1;
+                    taken.push_back(t);
+                }
+            }
+            ++sum.rejection_rounds;
+            adj.log("rejection round " + std::to_string(sum.rejection_rounds) + ": " + std::to_string(taken.size()) +
+                    " DGPS epochs rejected (T > chi2 quantile " + std::to_string(t_crit3) + ")");
         }
-        ++sum.rejection_rounds;
-        adj.log("rejection round " + std::to_string(sum.rejection_rounds) + ": " + std::to_string(taken.size()) +
-                " DGPS epochs rejected (|w| > " + std::to_string(k_crit) + ")");
         adj.reassemble(est, lin);
         if (rejection_iterations >= config.max_iterations) {
             it.converged = false;
@@ -584,7 +615,8 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
             DgpsResidual res;
             res.utime = in.dgps[row.dgps_index].utime;
             res.v_ned_m = -row.l.head<3>();
-            res.w = w_all[row.dgps_index].head<3>();
+            res.w = tests[row.dgps_index].w.head<3>();
+            res.test_statistic = tests[row.dgps_index].T;
             res.rejected = adj.rejected()[row.dgps_index] != 0;
             if (res.rejected) {
                 ++sum.dgps_rejected;
@@ -621,14 +653,15 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
         reported.gyro_bias_radps = mean.tail<3>();
         const auto names = nav::imu_error_names(nav::ImuErrorSet::Bias);
         for (int m = 0; m < 6; ++m) {
-            result.parameters.push_back({names[static_cast<std::size_t>(m)], mean[m], mean_std[m], nav::imu_error_unit(m)});
+            result.parameters.push_back(
+                {names[static_cast<std::size_t>(m)], mean[m], mean_std[m], nav::imu_error_unit(m)});
         }
     }
     for (int s = 0; s < layout.shared(); ++s) {
         const int m = layout.shared_param(s);
         if (m >= 0) {
-            result.parameters.push_back({shared_name(layout, s), nav::imu_error_param(est.errors, m), shared_std(s),
-                                         nav::imu_error_unit(m)});
+            result.parameters.push_back(
+                {shared_name(layout, s), nav::imu_error_param(est.errors, m), shared_std(s), nav::imu_error_unit(m)});
         } else {
             const int i = s - layout.lever_arm_offset();
             result.parameters.push_back({shared_name(layout, s), est.lever_arm_b[i], shared_std(s), "m"});

@@ -19,8 +19,8 @@ constexpr double kMaxStatic_s = 120.0;
 
 // Index of the last fix at or before t (0 if t precedes all).
 std::size_t fix_before(const std::vector<nav::DgpsFix> &dgps, int64_t t) {
-    const auto it = std::upper_bound(dgps.begin(), dgps.end(), t,
-                                     [](int64_t v, const nav::DgpsFix &f) { return v < f.utime; });
+    const auto it =
+        std::upper_bound(dgps.begin(), dgps.end(), t, [](int64_t v, const nav::DgpsFix &f) { return v < f.utime; });
     return it == dgps.begin() ? 0 : static_cast<std::size_t>(it - dgps.begin() - 1);
 }
 

@@ -97,7 +97,7 @@ std::vector<nav::NavState> states_at(const Copies &c, int64_t t) {
 
 // d(state)/d(unknowns) from the copies' differences to the nominal: 9 x (9 + shared).
 Eigen::Matrix<double, 9, Eigen::Dynamic> state_jacobian(const std::vector<nav::NavState> &x, const Copies &c,
-                                                         const UnknownLayout &layout) {
+                                                        const UnknownLayout &layout) {
     Eigen::Matrix<double, 9, Eigen::Dynamic> J =
         Eigen::Matrix<double, 9, Eigen::Dynamic>::Zero(9, layout.arc_block() + layout.shared());
     for (std::size_t k = 1; k < x.size(); ++k) {
@@ -182,18 +182,24 @@ Matrix9d noise_at(const ArcLinearization &lin, double tau_s) {
 }
 
 TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &c, const UnknownLayout &layout,
-                                                      const OutputRequest &req, const Arc &arc) {
+                             const OutputRequest &req, const Arc &arc, bool arc_has_gap) {
     TrajectoryEpoch e;
     e.state = x[0];
     const auto J = state_jacobian(x, c, layout);
     Matrix9d cov = J * (*req.covariance) * J.transpose();
     // Within the arc the IMU noise makes the true trajectory wander from the arc's
-    // deterministic one; the fit pins it at both ends, so take the noise accumulated over
-    // the Brownian-bridge time (t - t_s)(t_e - t)/T.
+    // deterministic one; DGPS all along the arc pins it at both ends, so take the noise
+    // accumulated over the Brownian-bridge time (t - t_s)(t_e - t)/T. An arc with a DGPS gap
+    // of more than 5 s (an outage) is pinned only by its fixes on one side and the soft
+    // continuity ties: there take the noise accumulated since the arc start.
     const double T = static_cast<double>(arc.end_utime - arc.start_utime) * 1e-6;
     const double a = static_cast<double>(x[0].utime - arc.start_utime) * 1e-6;
     if (req.previous != nullptr && T > 0.0) {
-        cov += noise_at(*req.previous, a * (T - a) / T);
+        double tau = a * (T - a) / T;
+        if (arc_has_gap) {
+            tau = std::max(tau, a);
+        }
+        cov += noise_at(*req.previous, tau);
     }
     cov *= req.variance_scale;
     e.std_pos_ned_m = cov.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
@@ -265,9 +271,26 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
         }
         ++j;
     }
+    // Times (s from the arc start) of the included DGPS fixes, for the outage std.
+    std::vector<double> fix_t;
+    if (output != nullptr) {
+        for (std::size_t i = arc.dgps_begin; i < arc.dgps_end; ++i) {
+            if (!ctx.rejected[i]) {
+                fix_t.push_back(static_cast<double>(dgps[i].utime - arc.start_utime) * 1e-6);
+            }
+        }
+    }
+    const double arc_T = static_cast<double>(arc.end_utime - arc.start_utime) * 1e-6;
+    // Whether the arc's DGPS leave a gap of more than 5 s (its start and end included).
+    bool has_gap = fix_t.empty();
+    for (std::size_t i = 0; i <= fix_t.size() && !fix_t.empty(); ++i) {
+        const double from = i == 0 ? 0.0 : fix_t[i - 1];
+        const double to = i == fix_t.size() ? arc_T : fix_t[i];
+        has_gap = has_gap || to - from > 5.0;
+    }
     if (output != nullptr && output->include_start) {
         current_states();
-        output->out->push_back(output_epoch(x_now, c, layout, *output, arc));
+        output->out->push_back(output_epoch(x_now, c, layout, *output, arc, has_gap));
     }
 
     // Nominal trajectory samples for the process noise, one per second.
@@ -305,7 +328,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
             if (slot != last_output_slot) {
                 last_output_slot = slot;
                 current_states();
-                output->out->push_back(output_epoch(x_now, c, layout, *output, arc));
+                output->out->push_back(output_epoch(x_now, c, layout, *output, arc, has_gap));
             }
         }
     }

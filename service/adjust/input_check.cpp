@@ -27,8 +27,8 @@ void check_imu_sample(const nav::ImuSample &s) {
         throw AdjustError("IMU sample at " + format_gps_time(s.utime) + " has a non-finite value");
     }
     if (!(s.dt_s > 0.0) || s.dt_s > 1.0) {
-        throw AdjustError("IMU sample at " + format_gps_time(s.utime) + " has an implausible interval dt = " +
-                          std::to_string(s.dt_s) + " s");
+        throw AdjustError("IMU sample at " + format_gps_time(s.utime) +
+                          " has an implausible interval dt = " + std::to_string(s.dt_s) + " s");
     }
 }
 

@@ -32,7 +32,7 @@ public:
     struct Covariance {
         std::vector<Eigen::MatrixXd> arc;        // Sigma_kk, B x B
         std::vector<Eigen::MatrixXd> arc_shared; // Sigma_ks, B x S
-        Eigen::MatrixXd shared;                   // Sigma_ss
+        Eigen::MatrixXd shared;                  // Sigma_ss
         // [[Sigma_kk, Sigma_ks], [Sigma_sk, Sigma_ss]]
         Eigen::MatrixXd joint(int k) const;
         // The standard deviation of unknown i (global index).
@@ -40,8 +40,8 @@ public:
     };
 
     struct Solution {
-        Eigen::VectorXd dy;      // corrections, global layout
-        Covariance covariance;   // of the undamped system (lambda = 0) when requested
+        Eigen::VectorXd dy;    // corrections, global layout
+        Covariance covariance; // of the undamped system (lambda = 0) when requested
     };
 
     // Solves (N + lambda diag(N)) dy = n (Levenberg-Marquardt damping for lambda > 0) and,

@@ -27,6 +27,7 @@ struct DgpsResidual {
     int64_t utime = 0;
     Eigen::Vector3d v_ned_m = Eigen::Vector3d::Zero(); // adjusted minus observed antenna position, NED
     Eigen::Vector3d w = Eigen::Vector3d::Zero();       // standardized residuals (w-test statistics)
+    double test_statistic = 0.0;                       // v^T Qvv^-1 v of the epoch, chi^2(3 or 6)
     bool rejected = false;                             // rejected as an outlier
 };
 
@@ -51,14 +52,14 @@ struct AdjustSummary {
     int rejection_rounds = 0;
     int arcs = 0;
     int unknowns = 0;
-    int64_t observations = 0;      // DGPS components plus continuity pseudo-observations
+    int64_t observations = 0; // DGPS components plus continuity pseudo-observations
     int64_t redundancy = 0;
-    double sigma0 = 0.0;           // a-posteriori standard deviation of unit weight
+    double sigma0 = 0.0;                // a-posteriori standard deviation of unit weight
     double global_test_statistic = 0.0; // v^T P v
     double global_test_lower = 0.0;     // chi^2 acceptance interval at global_test_alpha
     double global_test_upper = 0.0;
     bool global_test_passed = false;
-    bool std_scaled_by_sigma0 = false;  // true when the reported std were multiplied by sigma0
+    bool std_scaled_by_sigma0 = false; // true when the reported std were multiplied by sigma0
     Eigen::Vector3d residual_rms_ned_m = Eigen::Vector3d::Zero(); // over accepted DGPS epochs
     int dgps_epochs = 0;
     int dgps_rejected = 0;
@@ -66,7 +67,7 @@ struct AdjustSummary {
     int64_t imu_missing = 0;
     std::vector<ImuGap> imu_gaps;
     std::string alignment_method;
-    std::string message;  // notes for the user (convergence, bridged gaps)
+    std::string message; // notes for the user (convergence, bridged gaps)
     double processing_time_s = 0.0;
     double mechanization_time_s = 0.0; // share of the time spent in passes over the IMU data
     double solve_time_s = 0.0;         // share spent forming and solving the normal equations

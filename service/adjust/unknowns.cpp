@@ -9,9 +9,15 @@
 namespace geotraj::adjust {
 
 namespace {
-constexpr std::array<const char *, 9> kStateNames = {
-    "position north", "position east", "position down", "velocity north", "velocity east",
-    "velocity down",  "attitude north (roll/pitch)", "attitude east (roll/pitch)", "attitude down (heading)"};
+constexpr std::array<const char *, 9> kStateNames = {"position north",
+                                                     "position east",
+                                                     "position down",
+                                                     "velocity north",
+                                                     "velocity east",
+                                                     "velocity down",
+                                                     "attitude north (roll/pitch)",
+                                                     "attitude east (roll/pitch)",
+                                                     "attitude down (heading)"};
 }
 
 std::string arc_state_name(int component) {

@@ -27,7 +27,7 @@ using Matrix9d = Eigen::Matrix<double, 9, 9>;
 
 struct UnknownLayout {
     int arcs = 1;
-    int sensor_errors = 0;  // count of the configured ImuErrorSet
+    int sensor_errors = 0;   // count of the configured ImuErrorSet
     bool arc_biases = false; // the 6 biases are per arc (tied by continuity), not shared
     bool lever_arm = false;
 

@@ -12,8 +12,8 @@ namespace {
 
 // Earth quantities at one position and velocity, computed with one sin/cos of latitude.
 struct EarthTerms {
-    double lat;              // where they were evaluated, rad
-    double h;                // m
+    double lat; // where they were evaluated, rad
+    double h;   // m
     double sin_lat;
     double cos_lat;
     double M_plus_h;         // M + h, m
@@ -59,8 +59,8 @@ EarthTerms earth_terms(double lat, double h, const Eigen::Vector3d &vel_n) {
     t.gamma_n = {0.0, 0.0, gamma0 * H};
     // derivatives for the copies in lockstep (d sin^2/dlat = 2 sin cos)
     const double ds2 = 2.0 * sl * cl;
-    const double dgamma0 = kGammaE * (kSomiglianaK * ds2 * inv_w + (1.0 + kSomiglianaK * s2) * 0.5 * kE2 * ds2 *
-                                                                       inv_w * inv_w * inv_w);
+    const double dgamma0 =
+        kGammaE * (kSomiglianaK * ds2 * inv_w + (1.0 + kSomiglianaK * s2) * 0.5 * kE2 * ds2 * inv_w * inv_w * inv_w);
     const double dH_dlat = 4.0 * kF * ds2 * h / kA;
     t.dgamma_dlat = dgamma0 * H + gamma0 * dH_dlat;
     t.dgamma_dh = gamma0 * (-2.0 / kA * (1.0 + kF + kM - 2.0 * kF * s2) + 6.0 * h / (kA * kA));
@@ -133,8 +133,7 @@ Eigen::Quaterniond attitude_update(const Eigen::Quaterniond &q_bn, const Eigen::
 
 // Two-sample mechanization step with the body increment already formed. With a reference,
 // the earth terms are expanded about it (see earth_terms_near); the terms used are returned.
-EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b,
-                           const EarthTerms *ref = nullptr) {
+EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b, const EarthTerms *ref = nullptr) {
     const double dt = in.dt_s;
     const NavState &x0 = s.nav;
 
@@ -149,7 +148,7 @@ EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement
         h_mid += 0.5 * (x0.pos.h_m - s.nav_prev.pos.h_m);
     }
     const EarthTerms tm = ref != nullptr && near(*ref, lat_mid, h_mid) ? earth_terms_near(*ref, lat_mid, h_mid, vel_mid)
-                                                                        : earth_terms(lat_mid, h_mid, vel_mid);
+                                                                       : earth_terms(lat_mid, h_mid, vel_mid);
 
     // Rotation of the n-frame over the interval, zeta = (w_ie + w_en) dt (Groves eq. 5.74).
     const Eigen::Vector3d zeta = (tm.w_ie_n + tm.w_en_n) * dt;

@@ -43,9 +43,8 @@ TEST(AdjustAccuracy, S1PaperFormulationOneArc) {
     adjust::AdjustConfig cfg;
     cfg.arc_length_s = 0.0;
     cfg.sensor_errors = nav::ImuErrorSet::BiasScale;
-    const adjust::AdjustResult r = adjust::run_adjustment(in, cfg, [](const std::string &s) {
-        std::printf("  %s\n", s.c_str());
-    });
+    const adjust::AdjustResult r =
+        adjust::run_adjustment(in, cfg, [](const std::string &s) { std::printf("  %s\n", s.c_str()); });
     const test::Accuracy a = test::accuracy(r, f, 10);
     std::printf("S1: %d iterations, converged %d, sigma0 %.3f, %s\n", r.summary.iterations, r.summary.converged,
                 r.summary.sigma0, test::describe(a).c_str());
@@ -105,6 +104,7 @@ Solved run(const Flight &f, const adjust::AdjustConfig &cfg, const char *label, 
                 r.result.summary.solve_time_s, r.result.summary.iterations, r.result.summary.converged,
                 r.result.summary.sigma0, r.result.summary.dgps_rejected, r.result.summary.dgps_epochs,
                 test::describe(r.acc).c_str());
+    std::fflush(stdout);
     return r;
 }
 
@@ -142,12 +142,17 @@ TEST_F(NavigationFlight, ArcLengthTable) {
         adjust::AdjustConfig cfg = navigation_config();
         cfg.arc_length_s = arc;
         cfg.max_rejection_rounds = 0;
+        // one arc cannot follow the IMU noise over an hour: its poor fit is the point, not a
+        // wrong heading to search for
+        cfg.heading_search = false;
+        cfg.max_iterations = 8;
         const adjust::AdjustResult r = adjust::run_adjustment(flight_->input(), cfg);
         const test::Accuracy a = test::accuracy(r, *flight_, 5);
         std::printf("%10s | %9.4f | %11.5f | %.5f %.5f %.5f | %12.2f | %6.1f\n",
-                    arc == 0.0 ? "mission" : std::to_string(static_cast<int>(arc)).c_str(), a.pos_rms_m,
-                    a.vel_rms_mps, a.rpy_rms_deg.x(), a.rpy_rms_deg.y(), a.rpy_rms_deg.z(), a.normalized_rms,
+                    arc == 0.0 ? "mission" : std::to_string(static_cast<int>(arc)).c_str(), a.pos_rms_m, a.vel_rms_mps,
+                    a.rpy_rms_deg.x(), a.rpy_rms_deg.y(), a.rpy_rms_deg.z(), a.normalized_rms,
                     r.summary.processing_time_s);
+        std::fflush(stdout);
         if (arc == 60.0) {
             expect_s2_accuracy(a);
         }
@@ -202,7 +207,9 @@ TEST_F(NavigationFlight, S5Outage) {
     d.t0_utime = flight_->imu_config.t0_utime;
     g.dgps = nav::simulate_dgps(g.traj, d);
     const Solved r = run(g, navigation_config(), "S5");
-    double worst = 0.0, worst_ratio = 0.0;
+    double worst = 0.0, worst_ratio = 0.0, worst_t = 0.0;
+    int worst_k = 0;
+    Eigen::Vector3d worst_std = Eigen::Vector3d::Zero();
     for (const auto &e : r.result.trajectory) {
         const double t = static_cast<double>(e.state.utime - g.imu_config.t0_utime) * 1e-6;
         if (t < t_out || t > t_out + 60.0) {
@@ -212,11 +219,17 @@ TEST_F(NavigationFlight, S5Outage) {
         const Eigen::Vector3d dp = adjust::position_difference_ned(e.state.pos, truth.pos);
         worst = std::max(worst, dp.norm());
         for (int k = 0; k < 3; ++k) {
-            worst_ratio = std::max(worst_ratio, std::abs(dp[k]) / e.std_pos_ned_m[k]);
+            if (std::abs(dp[k]) / e.std_pos_ned_m[k] > worst_ratio) {
+                worst_ratio = std::abs(dp[k]) / e.std_pos_ned_m[k];
+                worst_t = t;
+                worst_k = k;
+                worst_std = e.std_pos_ned_m;
+            }
         }
     }
-    std::printf("S5: outage %.0f-%.0f s: max position error %.3f m, max |error|/std %.2f\n", t_out, t_out + 60.0,
-                worst, worst_ratio);
+    std::printf("S5: outage %.0f-%.0f s: max position error %.3f m, max |error|/std %.2f (t = %.2f s, axis %d, std "
+                "N/E/D %.3f %.3f %.3f m)\n",
+                t_out, t_out + 60.0, worst, worst_ratio, worst_t, worst_k, worst_std.x(), worst_std.y(), worst_std.z());
     EXPECT_LE(worst, 0.5);
     EXPECT_LE(worst_ratio, 3.0);
 }
@@ -233,8 +246,8 @@ TEST_F(NavigationFlight, S6ConvergenceBasin) {
         ASSERT_EQ(r.trajectory.size(), ref.trajectory.size());
         double dp = 0.0, da = 0.0;
         for (std::size_t i = 0; i < r.trajectory.size(); i += 50) {
-            dp = std::max(dp, adjust::position_difference_ned(r.trajectory[i].state.pos, ref.trajectory[i].state.pos)
-                                  .norm());
+            dp = std::max(
+                dp, adjust::position_difference_ned(r.trajectory[i].state.pos, ref.trajectory[i].state.pos).norm());
             da = std::max(da, r.trajectory[i].state.q_bn.angularDistance(ref.trajectory[i].state.q_bn) / kDeg);
         }
         std::printf("S6: heading off by %5.1f deg: %d iterations, converged %d; max difference to the reference "

@@ -98,8 +98,7 @@ TEST_F(ShortFlight, ShortImuGapsAreBridgedAndReported) {
 TEST_F(ShortFlight, NonFiniteImuSample) {
     adjust::AdjustInput in = flight_->input();
     in.imu[777].dvel_b.y() = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_EQ(error_of(in),
-              "IMU sample at " + adjust::format_gps_time(in.imu[777].utime) + " has a non-finite value");
+    EXPECT_EQ(error_of(in), "IMU sample at " + adjust::format_gps_time(in.imu[777].utime) + " has a non-finite value");
 }
 
 TEST_F(ShortFlight, NonFiniteDgpsFix) {

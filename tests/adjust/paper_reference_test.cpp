@@ -124,15 +124,15 @@ TEST(PaperFormulation, DenseReferenceAgreesWithOneArc) {
     for (int m = 0; m < 6; ++m) {
         const double ref = y[9 + m];
         const auto &par = r.parameters[static_cast<std::size_t>(m)];
-        std::printf("  %-13s engine %+.6e  dense reference %+.6e  difference %.2e std\n", par.name.c_str(),
-                    par.value, ref, std::abs(par.value - ref) / par.std);
+        std::printf("  %-13s engine %+.6e  dense reference %+.6e  difference %.2e std\n", par.name.c_str(), par.value,
+                    ref, std::abs(par.value - ref) / par.std);
         EXPECT_LE(std::abs(par.value - ref), 0.01 * par.std) << par.name;
     }
     const nav::NavState ref0 = state_from(y, 0);
     const Eigen::Vector3d dp0 = adjust::position_difference_ned(r.trajectory.front().state.pos, ref0.pos);
     const double da0 = r.trajectory.front().state.q_bn.angularDistance(ref0.q_bn);
-    std::printf("initial state: engine minus dense reference %.2e m, %.2e rad; engine %d iterations\n", dp0.norm(),
-                da0, r.summary.iterations);
+    std::printf("initial state: engine minus dense reference %.2e m, %.2e rad; engine %d iterations\n", dp0.norm(), da0,
+                r.summary.iterations);
     EXPECT_LE(dp0.norm(), 1e-3);
     EXPECT_LE(da0, 1e-6);
 }

@@ -8,3 +8,7 @@ geotraj_target_settings(mechanization_bench)
 add_executable(adjust_bench adjust_bench.cpp)
 target_link_libraries(adjust_bench PRIVATE geotraj_adjust benchmark::benchmark)
 geotraj_target_settings(adjust_bench)
+
+add_executable(storage_bench storage_bench.cpp)
+target_link_libraries(storage_bench PRIVATE geotraj_storage benchmark::benchmark)
+geotraj_target_settings(storage_bench)
