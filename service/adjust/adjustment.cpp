@@ -8,6 +8,8 @@
 #include "service/adjust/normal_system.hpp"
 #include "service/adjust/statistics.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -165,9 +167,17 @@ public:
         const int64_t interval = config_.output_rate_hz > 0.0 ? std::llround(1e6 / config_.output_rate_hz) : 0;
         for_each_arc(layout_.arcs, threads_, [&](int k) {
             const auto ku = static_cast<std::size_t>(k);
-            const Eigen::MatrixXd joint = cov.joint(k);
+            // Sigma = L L^T; a covariance that is only semi-definite at rounding level gets a
+            // diagonal jitter of 1e-12 of its largest variance
+            Eigen::MatrixXd joint = cov.joint(k);
+            Eigen::LLT<Eigen::MatrixXd> llt(joint);
+            if (llt.info() != Eigen::Success) {
+                joint.diagonal().array() += 1e-12 * joint.diagonal().maxCoeff();
+                llt.compute(joint);
+            }
+            const Eigen::MatrixXd factor = llt.matrixL();
             OutputRequest req;
-            req.covariance = &joint;
+            req.covariance_factor = &factor;
             req.previous = &lin.arcs[ku];
             req.interval_us = interval;
             req.include_start = k == 0;

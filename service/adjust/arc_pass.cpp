@@ -186,7 +186,9 @@ TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &
     TrajectoryEpoch e;
     e.state = x[0];
     const auto J = state_jacobian(x, c, layout);
-    Matrix9d cov = J * (*req.covariance) * J.transpose();
+    // J Sigma J^T as (J L)(J L)^T: half the work of the plain product at every epoch
+    const Eigen::Matrix<double, 9, Eigen::Dynamic> JL = J * req.covariance_factor->triangularView<Eigen::Lower>();
+    Matrix9d cov = JL * JL.transpose();
     // Within the arc the IMU noise makes the true trajectory wander from the arc's
     // deterministic one; DGPS all along the arc pins it at both ends, so take the noise
     // accumulated over the Brownian-bridge time (t - t_s)(t_e - t)/T. An arc with a DGPS gap

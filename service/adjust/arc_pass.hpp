@@ -61,11 +61,12 @@ struct ArcLinearization {
 
 // What the output pass needs to turn each epoch into a TrajectoryEpoch.
 struct OutputRequest {
-    const Eigen::MatrixXd *covariance = nullptr; // joint covariance of (arc block, shared)
-    const ArcLinearization *previous = nullptr;  // for the within-arc process noise
-    int64_t interval_us = 0;                     // 0 = every IMU sample
-    bool include_start = false;                  // also output the arc's initial state
-    double variance_scale = 1.0;                 // sigma0^2 when the std are scaled a posteriori
+    // Lower Cholesky factor L of the joint covariance of (arc block, shared), Sigma = L L^T
+    const Eigen::MatrixXd *covariance_factor = nullptr;
+    const ArcLinearization *previous = nullptr; // for the within-arc process noise
+    int64_t interval_us = 0;                    // 0 = every IMU sample
+    bool include_start = false;                 // also output the arc's initial state
+    double variance_scale = 1.0;                // sigma0^2 when the std are scaled a posteriori
     std::vector<TrajectoryEpoch> *out = nullptr;
 };
 
