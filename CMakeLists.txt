@@ -54,6 +54,7 @@ find_program(LCM_LOGPLAYER lcm-logplayer REQUIRED)
 add_subdirectory(lcmtypes)
 add_subdirectory(storage)
 add_subdirectory(service)
+add_subdirectory(client)
 
 # ---- tests --------------------------------------------------------------------
 include(CTest)

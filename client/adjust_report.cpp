@@ -1,0 +1,157 @@
+#include "client/adjust_report.hpp"
+
+#include "client/display_units.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+namespace geotraj::client {
+
+namespace {
+
+constexpr double kRadpsToDegph = 180.0 / M_PI * 3600.0;
+
+bool is_lever_arm(const adjust::EstimatedParameter &p) { return p.name.rfind("lever_arm", 0) == 0; }
+
+nlohmann::ordered_json vector_json(const Eigen::Vector3d &v) {
+    return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
+}
+
+[[gnu::format(printf, 1, 2)]] std::string printf_string(const char *format, ...) {
+    char buf[512];
+    std::va_list args;
+    va_start(args, format);
+    const int n = std::vsnprintf(buf, sizeof buf, format, args);
+    va_end(args);
+    return std::string(buf, n > 0 ? std::min(static_cast<std::size_t>(n), sizeof buf - 1) : 0);
+}
+
+} // namespace
+
+std::string format_adjust_summary(const adjust::AdjustResult &result, const adjust::AdjustConfig &config) {
+    const adjust::AdjustSummary &s = result.summary;
+    std::string out;
+    out += printf_string("input: %lld IMU samples, %d DGPS epochs\n", static_cast<long long>(s.imu_samples),
+                         s.dgps_epochs);
+    if (s.imu_missing > 0) {
+        out += printf_string("  %lld IMU samples missing in %zu gaps, bridged by interpolation\n",
+                             static_cast<long long>(s.imu_missing), s.imu_gaps.size());
+    }
+    out += printf_string("model: %d arcs, %d unknowns, sensor errors %s, initial values from %s\n", s.arcs, s.unknowns,
+                         adjust::to_string(config.sensor_errors).c_str(), s.alignment_method.c_str());
+    out += printf_string("iterations: %d, converged: %s, rejection rounds: %d\n", s.iterations,
+                         s.converged ? "yes" : "NO", s.rejection_rounds);
+    out += printf_string("sigma0: %.4f (redundancy %lld); global test %s: v'Pv %.2f, accepted range [%.2f, %.2f]%s\n",
+                         s.sigma0, static_cast<long long>(s.redundancy), s.global_test_passed ? "passed" : "FAILED",
+                         s.global_test_statistic, s.global_test_lower, s.global_test_upper,
+                         s.std_scaled_by_sigma0 ? "; std scaled by sigma0" : "");
+    out += printf_string("DGPS residual rms N/E/D: %.4f %.4f %.4f m; rejected epochs: %d of %d\n",
+                         s.residual_rms_ned_m.x(), s.residual_rms_ned_m.y(), s.residual_rms_ned_m.z(), s.dgps_rejected,
+                         s.dgps_epochs);
+    bool sensor_header = false;
+    bool lever_header = false;
+    for (const adjust::EstimatedParameter &p : result.parameters) {
+        const bool lever = is_lever_arm(p);
+        if (!lever && !sensor_header) {
+            out += "estimated sensor errors:\n";
+            sensor_header = true;
+        }
+        if (lever && !lever_header) {
+            out += "estimated lever arm (body FRD):\n";
+            lever_header = true;
+        }
+        const DisplayParameter d = to_display_units(p);
+        out += printf_string("  %-14s %+12.5g +- %-10.3g %s\n", d.name.c_str(), d.value, d.std, d.unit.c_str());
+    }
+    if (!sensor_header) {
+        out += "estimated sensor errors: none (sensor_errors = none)\n";
+    }
+    if (!result.arc_biases.empty()) {
+        out += printf_string("  biases estimated per arc (%zu arcs): the values above are mission means; "
+                             "per-arc values with --json\n",
+                             result.arc_biases.size());
+    }
+    out += printf_string("processing time: %.3f s (mechanization %.3f s, solve %.3f s)\n", s.processing_time_s,
+                         s.mechanization_time_s, s.solve_time_s);
+    if (!s.message.empty()) {
+        out += "note: " + s.message + "\n";
+    }
+    return out;
+}
+
+nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, const adjust::AdjustConfig &config) {
+    const adjust::AdjustSummary &s = result.summary;
+    nlohmann::ordered_json j;
+    j["converged"] = s.converged;
+    j["iterations"] = s.iterations;
+    j["rejection_rounds"] = s.rejection_rounds;
+    j["arcs"] = s.arcs;
+    j["unknowns"] = s.unknowns;
+    j["observations"] = s.observations;
+    j["redundancy"] = s.redundancy;
+    j["sigma0"] = s.sigma0;
+    j["global_test"] = {{"statistic", s.global_test_statistic},
+                        {"lower", s.global_test_lower},
+                        {"upper", s.global_test_upper},
+                        {"passed", s.global_test_passed}};
+    j["std_scaled_by_sigma0"] = s.std_scaled_by_sigma0;
+    j["sensor_errors"] = adjust::to_string(config.sensor_errors);
+    j["alignment_method"] = s.alignment_method;
+    nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
+    for (const adjust::ImuGap &g : s.imu_gaps) {
+        gaps.push_back({{"after_utime_us", g.after_utime}, {"missing", g.missing}});
+    }
+    j["imu"] = {{"samples", s.imu_samples}, {"missing", s.imu_missing}, {"gaps", gaps}};
+    j["dgps"] = {{"epochs", s.dgps_epochs},
+                 {"rejected", s.dgps_rejected},
+                 {"residual_rms_ned_m", vector_json(s.residual_rms_ned_m)}};
+    nlohmann::ordered_json params = nlohmann::ordered_json::array();
+    for (const adjust::EstimatedParameter &p : result.parameters) {
+        const DisplayParameter d = to_display_units(p);
+        params.push_back({{"name", p.name},
+                          {"value", p.value},
+                          {"std", p.std},
+                          {"unit", p.unit},
+                          {"display_value", d.value},
+                          {"display_std", d.std},
+                          {"display_unit", d.unit}});
+    }
+    j["parameters"] = params;
+    nlohmann::ordered_json arc_biases = nlohmann::ordered_json::array();
+    for (const adjust::ArcBias &b : result.arc_biases) {
+        const Eigen::Vector3d accel_mgal = b.value.head<3>() * 1e5;
+        const Eigen::Vector3d accel_std_mgal = b.std.head<3>() * 1e5;
+        const Eigen::Vector3d gyro_deg_per_h = b.value.tail<3>() * kRadpsToDegph;
+        const Eigen::Vector3d gyro_std_deg_per_h = b.std.tail<3>() * kRadpsToDegph;
+        arc_biases.push_back({{"start_utime_us", b.start_utime},
+                              {"accel_bias_mgal", vector_json(accel_mgal)},
+                              {"accel_bias_std_mgal", vector_json(accel_std_mgal)},
+                              {"gyro_bias_deg_per_h", vector_json(gyro_deg_per_h)},
+                              {"gyro_bias_std_deg_per_h", vector_json(gyro_std_deg_per_h)}});
+    }
+    j["arc_biases"] = arc_biases;
+    j["lever_arm_m"] = vector_json(result.lever_arm_m);
+    j["lever_arm_estimated"] = config.estimate_lever_arm;
+    j["time_s"] = {
+        {"processing", s.processing_time_s}, {"mechanization", s.mechanization_time_s}, {"solve", s.solve_time_s}};
+    j["message"] = s.message;
+    j["trajectory_epochs"] = result.trajectory.size();
+    return j;
+}
+
+nlohmann::ordered_json truth_comparison_json(const TruthComparison &c) {
+    return {{"epochs", c.epochs},
+            {"first_utime_us", c.first_utime},
+            {"last_utime_us", c.last_utime},
+            {"pos_rms_ned_m", vector_json(c.pos_rms_ned_m)},
+            {"pos_max_ned_m", vector_json(c.pos_max_ned_m)},
+            {"pos_rms_3d_m", c.pos_rms_3d_m},
+            {"vel_rms_ned_mps", vector_json(c.vel_rms_ned_mps)},
+            {"vel_max_ned_mps", vector_json(c.vel_max_ned_mps)},
+            {"rpy_rms_deg", vector_json(c.rpy_rms_deg)},
+            {"rpy_max_deg", vector_json(c.rpy_max_deg)}};
+}
+
+} // namespace geotraj::client

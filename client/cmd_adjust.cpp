@@ -1,0 +1,107 @@
+// `geotraj adjust`: the least-squares GPS/INS integration of KF-GINS text files, with an
+// optional CSV of the trajectory and a comparison against a truth trajectory.
+#include "client/adjust_config_file.hpp"
+#include "client/adjust_report.hpp"
+#include "client/command.hpp"
+#include "client/gnss_text.hpp"
+#include "client/imu_text.hpp"
+#include "client/trajectory_csv.hpp"
+#include "client/truth_comparison.hpp"
+#include "client/truth_nav.hpp"
+#include "service/adjust/adjustment.hpp"
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace geotraj::client {
+
+namespace {
+
+struct AdjustOptions {
+    std::string imu_path;
+    std::string gnss_path;
+    std::optional<int> gps_week;
+    std::string config_path;
+    std::vector<std::string> settings; // key=value
+    std::string out_path;
+    std::string truth_path;
+    bool json = false;
+    bool verbose = false;
+};
+
+adjust::AdjustConfig make_config(const AdjustOptions &o) {
+    adjust::AdjustConfig config = o.config_path.empty() ? adjust::AdjustConfig{} : load_adjust_config(o.config_path);
+    for (const std::string &kv : o.settings) {
+        apply_key_value(config, kv);
+    }
+    adjust::validate(config);
+    return config;
+}
+
+int run_adjust(const AdjustOptions &o) {
+    const adjust::AdjustConfig config = make_config(o);
+    adjust::AdjustInput input;
+    input.imu = read_imu_text(o.imu_path, o.gps_week);
+    input.dgps = read_gnss_text(o.gnss_path, o.gps_week);
+    std::vector<nav::NavState> truth;
+    if (!o.truth_path.empty()) {
+        truth = read_truth_nav(o.truth_path, o.gps_week);
+    }
+
+    adjust::ProgressLog log;
+    if (o.verbose) {
+        log = [](const std::string &line) { std::cerr << line << "\n"; };
+    }
+    const adjust::AdjustResult result = adjust::run_adjustment(input, config, log);
+
+    if (!o.out_path.empty()) {
+        write_trajectory_csv(o.out_path, result.trajectory);
+    }
+    std::optional<TruthComparison> accuracy;
+    if (!o.truth_path.empty()) {
+        accuracy = compare_to_truth(truth, result.trajectory);
+    }
+
+    if (o.json) {
+        nlohmann::ordered_json j = adjust_summary_json(result, config);
+        j["trajectory_csv"] = o.out_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.out_path);
+        if (accuracy) {
+            j["truth"] = truth_comparison_json(*accuracy);
+        }
+        std::cout << j.dump(2) << "\n";
+    } else {
+        std::cout << format_adjust_summary(result, config);
+        if (!o.out_path.empty()) {
+            std::cout << "trajectory: " << result.trajectory.size() << " epochs written to " << o.out_path << "\n";
+        }
+        if (accuracy) {
+            std::cout << format_truth_table(*accuracy);
+        }
+    }
+    return 0;
+}
+
+} // namespace
+
+Command add_adjust_command(CLI::App &app) {
+    auto o = std::make_shared<AdjustOptions>();
+    CLI::App *sub =
+        app.add_subcommand("adjust", "Least-squares GPS/INS integration of KF-GINS IMU and GNSS text files");
+    sub->add_option("--imu", o->imu_path, "IMU increments: sow, dtheta x y z (rad), dvel x y z (m/s), FRD")->required();
+    sub->add_option("--gnss", o->gnss_path, "GNSS fixes: sow, lat lon (deg), h (m), std N E D (m) [, vel, vel std]")
+        ->required();
+    sub->add_option("--gps-week", o->gps_week, "GPS week of the files' seconds of week (default: week 0)")
+        ->check(CLI::Range(0, 100000));
+    sub->add_option("--config", o->config_path, "YAML settings (a map, or an engine: section)");
+    sub->add_option("--set", o->settings, "Override one setting, key=value (repeatable)");
+    sub->add_option("--out", o->out_path, "Write the trajectory as CSV");
+    sub->add_option("--truth", o->truth_path, "Compare with a truth .nav file (11 columns, or 10 without the week)");
+    sub->add_flag("--json", o->json, "Print the summary as one JSON object");
+    sub->add_flag("-v,--verbose", o->verbose, "Progress of the iterations on stderr");
+    return {sub, [o] { return run_adjust(*o); }};
+}
+
+} // namespace geotraj::client

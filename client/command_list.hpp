@@ -1,0 +1,5 @@
+// Every subcommand of `geotraj`, one X(name) each: adding a command is client/cmd_NAME.cpp
+// plus one entry here (and the file in client/CMakeLists.txt).
+#pragma once
+
+#define GEOTRAJ_CLIENT_COMMANDS(X) X(adjust)

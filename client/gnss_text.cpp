@@ -1,0 +1,58 @@
+#include "client/gnss_text.hpp"
+
+#include "client/file_time.hpp"
+#include "client/numeric_text.hpp"
+
+#include <cmath>
+
+namespace geotraj::client {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr int kFixedAmbiguities = 4; // geotraj::dgps_t::FIX_*
+
+void require_positive_std(const Eigen::Vector3d &std, const std::string &path, int line_no, const char *what) {
+    for (int i = 0; i < 3; ++i) {
+        if (!(std[i] > 0.0)) {
+            throw line_error(path, line_no,
+                             std::string(what) + " std must be positive, found " + format_number(std[i]));
+        }
+    }
+}
+
+} // namespace
+
+std::vector<nav::DgpsFix> read_gnss_text(const std::string &path, std::optional<int> gps_week) {
+    const std::vector<TextRow> rows = read_numeric_rows(path, {7, 13});
+    std::vector<nav::DgpsFix> fixes;
+    fixes.reserve(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const std::vector<double> &v = rows[i].values;
+        const int line_no = rows[i].line_no;
+        nav::DgpsFix f;
+        f.utime = file_time_to_utime(gps_week, v[0]);
+        if (i > 0 && f.utime <= fixes.back().utime) {
+            throw line_error(path, line_no,
+                             "time " + format_number(v[0]) + " does not increase (previous " +
+                                 format_number(rows[i - 1].values[0]) + ")");
+        }
+        if (std::abs(v[1]) > 90.0) {
+            throw line_error(path, line_no, "latitude " + format_number(v[1]) + " deg is outside [-90, 90]");
+        }
+        f.pos = {v[1] * kDeg, v[2] * kDeg, v[3]};
+        f.std_ned_m = {v[4], v[5], v[6]};
+        require_positive_std(f.std_ned_m, path, line_no, "position");
+        if (v.size() == 13) {
+            f.has_velocity = true;
+            f.vel_n = {v[7], v[8], v[9]};
+            f.std_vel_ned_mps = {v[10], v[11], v[12]};
+            require_positive_std(f.std_vel_ned_mps, path, line_no, "velocity");
+        }
+        f.fix_type = kFixedAmbiguities;
+        fixes.push_back(f);
+    }
+    return fixes;
+}
+
+} // namespace geotraj::client

@@ -1,0 +1,118 @@
+#include "client/numeric_text.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string_view>
+
+namespace geotraj::client {
+
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+// "7", "7 or 13", "10 or 11".
+std::string describe_counts(const std::vector<int> &counts) {
+    std::string s;
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+        s += (i == 0 ? "" : (i + 1 == counts.size() ? " or " : ", ")) + std::to_string(counts[i]);
+    }
+    return s;
+}
+
+double parse_token(std::string_view token, const std::string &path, int line_no) {
+    std::string_view digits = token;
+    if (digits.size() > 1 && digits.front() == '+') {
+        digits.remove_prefix(1); // from_chars does not take a leading '+'
+    }
+    double v = 0.0;
+    const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (ec == std::errc::result_out_of_range || (ec == std::errc() && !std::isfinite(v))) {
+        throw line_error(path, line_no, "not a finite number: '" + std::string(token) + "'");
+    }
+    if (ec != std::errc() || ptr != digits.data() + digits.size()) {
+        throw line_error(path, line_no, "not a number: '" + std::string(token) + "'");
+    }
+    return v;
+}
+
+} // namespace
+
+std::runtime_error line_error(const std::string &path, int line_no, const std::string &what) {
+    return std::runtime_error(path + ":" + std::to_string(line_no) + ": " + what);
+}
+
+std::string format_number(double v) {
+    char buf[64];
+    const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
+}
+
+std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vector<int> &column_counts) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        throw std::runtime_error("cannot open " + path + ": it is a directory");
+    }
+    std::ifstream in(path);
+    if (!in) {
+        throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
+    }
+    std::vector<TextRow> rows;
+    std::string line;
+    int line_no = 0;
+    while (std::getline(in, line)) {
+        ++line_no;
+        std::string_view rest(line);
+        rest = rest.substr(0, rest.find('#'));
+        TextRow row{line_no, {}};
+        std::size_t i = 0;
+        while (i < rest.size()) {
+            while (i < rest.size() && is_space(rest[i])) {
+                ++i;
+            }
+            const std::size_t start = i;
+            while (i < rest.size() && !is_space(rest[i])) {
+                ++i;
+            }
+            if (i > start) {
+                row.values.push_back(parse_token(rest.substr(start, i - start), path, line_no));
+            }
+        }
+        if (row.values.empty()) {
+            continue;
+        }
+        const int found = static_cast<int>(row.values.size());
+        if (rows.empty()) {
+            bool allowed = false;
+            for (const int n : column_counts) {
+                allowed = allowed || n == found;
+            }
+            if (!allowed) {
+                throw line_error(path, line_no,
+                                 "expected " + describe_counts(column_counts) + " numbers, found " +
+                                     std::to_string(found));
+            }
+        } else if (found != static_cast<int>(rows.front().values.size())) {
+            const std::size_t expected = rows.front().values.size();
+            throw line_error(path, line_no,
+                             "expected " + std::to_string(expected) + " numbers, found " + std::to_string(found) +
+                                 (column_counts.size() > 1 ? " (line " + std::to_string(rows.front().line_no) +
+                                                                 " has " + std::to_string(expected) + ")"
+                                                           : std::string()));
+        }
+        rows.push_back(std::move(row));
+    }
+    if (in.bad()) {
+        throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+    }
+    if (rows.empty()) {
+        throw std::runtime_error(path + ": no data");
+    }
+    return rows;
+}
+
+} // namespace geotraj::client

@@ -1,0 +1,69 @@
+#include "client/trajectory_csv.hpp"
+
+#include "service/nav/attitude.hpp"
+#include "service/nav/time.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cinttypes>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+
+namespace geotraj::client {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+struct FileCloser {
+    void operator()(std::FILE *f) const { std::fclose(f); }
+};
+
+} // namespace
+
+std::string trajectory_csv_row(const adjust::TrajectoryEpoch &epoch) {
+    const nav::NavState &x = epoch.state;
+    const int64_t week_us = nav::kSecondsPerWeek * nav::kMicrosPerSecond;
+    const int64_t week = x.utime >= 0 ? x.utime / week_us : (x.utime - week_us + 1) / week_us;
+    const int64_t sow_us = x.utime - week * week_us;
+    const nav::Euler e = nav::quat_to_euler(x.q_bn);
+    double yaw_deg = e.yaw_rad * kRadToDeg;
+    if (yaw_deg <= -180.0 + 5e-9) { // would print as -180.00000000
+        yaw_deg += 360.0;
+    }
+    const Eigen::Vector3d std_rpy_deg = epoch.std_rpy_rad * kRadToDeg;
+    char buf[512];
+    const int n = std::snprintf(
+        buf, sizeof buf,
+        "%" PRId64 ",%" PRId64 ",%" PRId64 ".%06" PRId64
+        ",%.10f,%.10f,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g",
+        x.utime, week, sow_us / nav::kMicrosPerSecond, sow_us % nav::kMicrosPerSecond, x.pos.lat_rad * kRadToDeg,
+        x.pos.lon_rad * kRadToDeg, x.pos.h_m, x.vel_n.x(), x.vel_n.y(), x.vel_n.z(), e.roll_rad * kRadToDeg,
+        e.pitch_rad * kRadToDeg, yaw_deg, epoch.std_pos_ned_m.x(), epoch.std_pos_ned_m.y(), epoch.std_pos_ned_m.z(),
+        epoch.std_vel_ned_mps.x(), epoch.std_vel_ned_mps.y(), epoch.std_vel_ned_mps.z(), std_rpy_deg.x(),
+        std_rpy_deg.y(), std_rpy_deg.z());
+    return std::string(buf, static_cast<std::size_t>(std::max(n, 0)));
+}
+
+void write_trajectory_csv(const std::string &path, const std::vector<adjust::TrajectoryEpoch> &trajectory) {
+    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "w"));
+    if (!f) {
+        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    }
+    bool ok =
+        std::fprintf(f.get(), "%.*s\n", static_cast<int>(kTrajectoryCsvHeader.size()), kTrajectoryCsvHeader.data()) > 0;
+    for (const adjust::TrajectoryEpoch &epoch : trajectory) {
+        const std::string row = trajectory_csv_row(epoch);
+        ok = ok && std::fprintf(f.get(), "%s\n", row.c_str()) > 0;
+    }
+    if (!ok || std::fflush(f.get()) != 0 || std::ferror(f.get()) != 0) {
+        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    }
+    if (std::fclose(f.release()) != 0) {
+        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    }
+}
+
+} // namespace geotraj::client

@@ -1,0 +1,15 @@
+# Tests of the geotraj client: the file readers and writers, and runs of the executable.
+geotraj_test(client_io_test
+    adjust_config_file_test.cpp
+    display_units_test.cpp
+    malformed_input_test.cpp
+    text_readers_test.cpp
+    trajectory_csv_test.cpp
+    truth_comparison_test.cpp
+)
+target_link_libraries(client_io_test PRIVATE geotraj_client_io)
+
+geotraj_test(client_adjust_cli_test adjust_cli_test.cpp)
+target_link_libraries(client_adjust_cli_test PRIVATE geotraj_client_io)
+target_compile_definitions(client_adjust_cli_test PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>")
+add_dependencies(client_adjust_cli_test geotraj)

@@ -1,0 +1,248 @@
+// End-to-end runs of the built `geotraj` executable: the gnss-ins-sim flight dev-southern-ew
+// against its truth, the text summary, and the exit codes and messages of failures.
+#include "client/truth_nav.hpp"
+#include "service/nav/earth.hpp"
+#include "tests/client/temp_dir.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace geotraj;
+constexpr double kDeg = M_PI / 180.0;
+const std::string kData = std::string(GEOTRAJ_SHARED_DATA) + "/gnss-ins-sim/dev-southern-ew/";
+
+struct ProcessRun {
+    int exit_code = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string read_text(const std::string &path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::vector<std::string> read_lines(const std::string &path) {
+    std::ifstream in(path);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) {
+        lines.push_back(line);
+    }
+    return lines;
+}
+
+// Runs `geotraj ARGS` with stdout and stderr captured in files of dir.
+ProcessRun run_geotraj(const test::TempDir &dir, const std::string &args) {
+    const std::string out = dir.file("stdout.txt");
+    const std::string err = dir.file("stderr.txt");
+    std::string cmd = GEOTRAJ_EXE;
+    cmd.append(" ").append(args).append(" >").append(out).append(" 2>").append(err);
+    const int status = std::system(cmd.c_str());
+    ProcessRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+}
+
+class AdjustCli : public ::testing::Test {
+protected:
+    // The flight unpacked once for all tests.
+    static void SetUpTestSuite() {
+        dir_ = new test::TempDir;
+        for (const char *name : {"imu-errors", "gnss", "truth"}) {
+            const std::string cmd =
+                "gzip -dc '" + kData + name + ".txt.gz' >'" + dir_->file(std::string(name) + ".txt") + "'";
+            ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+        }
+        dir_->write("config.yaml", "arw_deg_per_sqrt_h: 0.003\nvrw_mps_per_sqrt_h: 0.02\nsensor_errors: bias\n");
+    }
+    static void TearDownTestSuite() {
+        delete dir_;
+        dir_ = nullptr;
+    }
+    static std::string file(const std::string &name) { return dir_->file(name); }
+    static const test::TempDir &dir() { return *dir_; }
+
+private:
+    static test::TempDir *dir_;
+};
+
+test::TempDir *AdjustCli::dir_ = nullptr;
+
+// Position RMS (3D, m) of the CSV rows against the truth at the same times, computed here from
+// the printed CSV as a check of the client's own comparison.
+double csv_position_rms(const std::vector<std::string> &csv, const std::vector<nav::NavState> &truth) {
+    double sum_sq = 0.0;
+    int n = 0;
+    std::size_t j = 0;
+    for (std::size_t i = 1; i < csv.size(); ++i) {
+        double utime = 0, week = 0, sow = 0, lat = 0, lon = 0, h = 0;
+        if (std::sscanf(csv[i].c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &utime, &week, &sow, &lat, &lon, &h) != 6) {
+            ADD_FAILURE() << "bad CSV row " << i << ": " << csv[i];
+            return NAN;
+        }
+        const auto t = static_cast<int64_t>(utime);
+        while (j < truth.size() && truth[j].utime < t) {
+            ++j;
+        }
+        if (j == truth.size() || truth[j].utime != t) {
+            continue;
+        }
+        const nav::Geodetic &p = truth[j].pos;
+        const nav::Radii r = nav::radii(p.lat_rad);
+        const double dn = (lat * kDeg - p.lat_rad) * (r.M_m + p.h_m);
+        const double de = (lon * kDeg - p.lon_rad) * (r.N_m + p.h_m) * std::cos(p.lat_rad);
+        const double dd = p.h_m - h;
+        sum_sq += dn * dn + de * de + dd * dd;
+        ++n;
+    }
+    return n > 0 ? std::sqrt(sum_sq / n) : NAN;
+}
+
+TEST_F(AdjustCli, GnssInsSimFlightAgainstTruth) {
+    const test::TempDir out_dir;
+    const std::string csv_path = out_dir.file("traj.csv");
+    const ProcessRun r = run_geotraj(
+        out_dir, "adjust --imu '" + file("imu-errors.txt") + "' --gnss '" + file("gnss.txt") + "' --config '" +
+                     file("config.yaml") + "' --out '" + csv_path + "' --truth '" + file("truth.txt") + "' --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, ""); // progress only with --verbose
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    const nlohmann::json &t = j.at("truth");
+    const double pos_rms = t.at("pos_rms_3d_m").get<double>();
+    const double yaw_rms = t.at("rpy_rms_deg")[2].get<double>();
+    std::printf("dev-southern-ew: %d iterations, converged %d, sigma0 %.3f, global test %s, %d of %d DGPS rejected\n",
+                j.at("iterations").get<int>(), j.at("converged").get<bool>(), j.at("sigma0").get<double>(),
+                j.at("global_test").at("passed").get<bool>() ? "passed" : "failed",
+                j.at("dgps").at("rejected").get<int>(), j.at("dgps").at("epochs").get<int>());
+    std::printf("  position rms N/E/D %.4f %.4f %.4f m (3D %.4f m), max %.4f %.4f %.4f m\n",
+                t["pos_rms_ned_m"][0].get<double>(), t["pos_rms_ned_m"][1].get<double>(),
+                t["pos_rms_ned_m"][2].get<double>(), pos_rms, t["pos_max_ned_m"][0].get<double>(),
+                t["pos_max_ned_m"][1].get<double>(), t["pos_max_ned_m"][2].get<double>());
+    std::printf("  velocity rms N/E/D %.5f %.5f %.5f m/s\n", t["vel_rms_ned_mps"][0].get<double>(),
+                t["vel_rms_ned_mps"][1].get<double>(), t["vel_rms_ned_mps"][2].get<double>());
+    std::printf("  attitude rms roll/pitch/yaw %.5f %.5f %.5f deg, max %.5f %.5f %.5f deg\n",
+                t["rpy_rms_deg"][0].get<double>(), t["rpy_rms_deg"][1].get<double>(), yaw_rms,
+                t["rpy_max_deg"][0].get<double>(), t["rpy_max_deg"][1].get<double>(),
+                t["rpy_max_deg"][2].get<double>());
+    for (const auto &p : j.at("parameters")) {
+        std::printf("  %-13s %+9.4f +- %.4f %s\n", p.at("name").get<std::string>().c_str(),
+                    p.at("display_value").get<double>(), p.at("display_std").get<double>(),
+                    p.at("display_unit").get<std::string>().c_str());
+    }
+    std::printf("  time %.2f s (mechanization %.2f s, solve %.3f s)\n", j["time_s"]["processing"].get<double>(),
+                j["time_s"]["mechanization"].get<double>(), j["time_s"]["solve"].get<double>());
+
+    EXPECT_TRUE(j.at("converged").get<bool>());
+    EXPECT_LT(pos_rms, 0.10);
+    EXPECT_LT(yaw_rms, 0.05);
+    EXPECT_EQ(j.at("parameters").size(), 6u); // sensor_errors: bias
+    EXPECT_TRUE(j.at("arc_biases").is_array());
+
+    // One row per IMU sample plus the initial epoch (the start of the first IMU interval, t = 0).
+    const std::vector<std::string> csv = read_lines(csv_path);
+    const std::size_t imu_rows = read_lines(file("imu-errors.txt")).size();
+    ASSERT_EQ(imu_rows, 50800u);
+    ASSERT_EQ(csv.size(), 1 + imu_rows + 1);
+    EXPECT_EQ(csv.front().substr(0, 24), "utime_us,gps_week,gps_so");
+    EXPECT_EQ(csv[1].substr(0, 13), "0,0,0.000000,");
+    EXPECT_EQ(csv.back().substr(0, 22), "508000000,0,508.000000");
+    EXPECT_EQ(j.at("trajectory_epochs").get<std::size_t>(), imu_rows + 1);
+    EXPECT_EQ(t.at("epochs").get<int>(), 50801); // every truth row lies within the solution
+
+    const std::vector<nav::NavState> truth = client::read_truth_nav(file("truth.txt"), std::nullopt);
+    EXPECT_NEAR(csv_position_rms(csv, truth), pos_rms, 1e-4);
+}
+
+// The first 250 s (lead-in, line 1 and the first turn; a straight line alone leaves the heading
+// unobservable) with the default arcs: the text summary, the truth table, progress on stderr.
+TEST_F(AdjustCli, TextSummaryOnTheFirst250Seconds) {
+    const test::TempDir out_dir;
+    std::string imu, gnss;
+    for (const std::string &line : read_lines(file("imu-errors.txt"))) {
+        if (std::stod(line) <= 250.0) {
+            imu += line + "\n";
+        }
+    }
+    for (const std::string &line : read_lines(file("gnss.txt"))) {
+        if (std::stod(line) <= 250.0) {
+            gnss += line + "\n";
+        }
+    }
+    const std::string imu_path = out_dir.write("imu.txt", imu);
+    const std::string gnss_path = out_dir.write("gnss.txt", gnss);
+    const ProcessRun r =
+        run_geotraj(out_dir, "adjust --imu " + imu_path + " --gnss " + gnss_path + " --config " + file("config.yaml") +
+                                 " --set max_rejection_rounds=3 --truth " + file("truth.txt") + " --verbose");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::printf("%s", r.out.c_str());
+    for (const char *expected : {"iterations: ", "converged: yes", "sigma0: ", "global test", "DGPS residual rms",
+                                 "rejected epochs", "gyro_bias_z", "deg/h", "mGal", "processing time", "mechanization",
+                                 "accuracy against truth: 25001 epochs", "attitude rms deg"}) {
+        EXPECT_NE(r.out.find(expected), std::string::npos) << expected << " missing in\n" << r.out;
+    }
+    EXPECT_NE(r.err.find("iteration 1"), std::string::npos) << r.err; // --verbose progress on stderr
+}
+
+TEST_F(AdjustCli, FailuresSayWhatAndExit1) {
+    const test::TempDir d;
+    const std::string bad_imu = d.write("imu.txt", "0.01 0 0 0 0 0 -0.098\n0.02 0 0 0 0 0 -0.098\n0.03 0 0 0\n");
+    ProcessRun r = run_geotraj(d, "adjust --imu " + bad_imu + " --gnss " + file("gnss.txt"));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "geotraj adjust: " + bad_imu + ":3: expected 7 numbers, found 4\n");
+    EXPECT_EQ(r.out, "");
+
+    const std::string bad_config = d.write("c.yaml", "engine:\n  sensor_error: bias\n");
+    r = run_geotraj(d, "adjust --imu " + bad_imu + " --gnss " + file("gnss.txt") + " --config " + bad_config);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err.rfind("geotraj adjust: " + bad_config + ":2: unknown setting \"sensor_error\"", 0), 0u) << r.err;
+
+    r = run_geotraj(d, "adjust --imu " + file("imu-errors.txt") + " --gnss " + file("gnss.txt") +
+                           " --set max_iterations=0");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "geotraj adjust: invalid adjustment settings: max_iterations must be at least 1\n");
+
+    // the engine's own errors: no DGPS fix within the IMU data
+    const std::string late_gnss = d.write("gnss.txt", "1000 -33.87 151.21 2000 0.05 0.05 0.08\n");
+    const std::string short_imu = d.write("imu2.txt", "0.01 0 0 0 0 0 -0.098\n0.02 0 0 0 0 0 -0.098\n");
+    r = run_geotraj(d, "adjust --imu " + short_imu + " --gnss " + late_gnss);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err.rfind("geotraj adjust: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST_F(AdjustCli, UsageErrorsExit2AndHelpWorks) {
+    const test::TempDir d;
+    ProcessRun r = run_geotraj(d, "adjust --imu x.txt");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("--gnss is required"), std::string::npos) << r.err;
+    r = run_geotraj(d, "");
+    EXPECT_EQ(r.exit_code, 2);
+    r = run_geotraj(d, "adjust --imu a --gnss b --gps-week notaweek");
+    EXPECT_EQ(r.exit_code, 2);
+    r = run_geotraj(d, "adjust --help");
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.out.find("--truth"), std::string::npos) << r.out;
+    r = run_geotraj(d, "--help");
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.out.find("adjust"), std::string::npos) << r.out;
+}
+
+} // namespace
