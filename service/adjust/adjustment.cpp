@@ -61,6 +61,7 @@ template <typename Fn> void for_each_arc(int arcs, int threads, Fn fn) {
     }
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
     std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(n));
     for (int t = 0; t < n; ++t) {
         pool.emplace_back([&, t] {
             try {
@@ -227,7 +228,7 @@ private:
         E.leftCols(9).setIdentity();
         for (int k = 0; k + 1 < layout_.arcs; ++k) {
             const ArcLinearization &a = lin.arcs[static_cast<std::size_t>(k)];
-            const Vector9d l = -state_difference(a.end_state, est.arc_initial[static_cast<std::size_t>(k + 1)]);
+            const Vector9d l = -state_difference(a.end_state, est.arc_initial[static_cast<std::size_t>(k) + 1]);
             const Matrix9d W = a.noise.back().inverse();
             const Eigen::MatrixXd Ja = a.J_end.leftCols(B);
             const Eigen::MatrixXd Js = a.J_end.rightCols(S);
@@ -251,7 +252,7 @@ private:
                 w.head<3>().setConstant(tau / (2.0 * T * std::pow(config_.accel_bias_instability_mps2, 2)));
                 w.tail<3>().setConstant(tau / (2.0 * T * std::pow(config_.gyro_bias_instability_radps, 2)));
                 const auto &b0 = est.arc_bias[static_cast<std::size_t>(k)];
-                const auto &b1 = est.arc_bias[static_cast<std::size_t>(k + 1)];
+                const auto &b1 = est.arc_bias[static_cast<std::size_t>(k) + 1];
                 const Eigen::Matrix<double, 6, 1> lb = -(b0 - b1);
                 for (int i = 0; i < 6; ++i) {
                     const int c = kArcStates + i;
@@ -441,7 +442,7 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     const UnknownLayout &layout = adj.layout();
 
     // Redundancy before any work: DGPS components plus continuity must exceed the unknowns.
-    int64_t n_obs = 9 * (layout.arcs - 1);
+    int64_t n_obs = int64_t{9} * (layout.arcs - 1);
     for (const auto &f : in.dgps) {
         n_obs += f.has_velocity && config.use_dgps_velocity ? 6 : 3;
     }

@@ -76,7 +76,7 @@ Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const 
         c.col.push_back(j);
     }
     for (int m = 0; m < n_err; ++m) {
-        const std::size_t idx = static_cast<std::size_t>(1 + kArcStates + m);
+        const std::size_t idx = std::size_t{1} + kArcStates + static_cast<std::size_t>(m);
         nav::set_imu_error_param(c.errors[idx], m, nav::imu_error_param(errors, m) + sensor_error_step(m));
         c.ins.push_back(nav::ins_start(x0));
         c.step.push_back(sensor_error_step(m));

@@ -147,7 +147,7 @@ EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement
         lat_mid += 0.5 * (x0.pos.lat_rad - s.nav_prev.pos.lat_rad);
         h_mid += 0.5 * (x0.pos.h_m - s.nav_prev.pos.h_m);
     }
-    const EarthTerms tm = ref != nullptr && near(*ref, lat_mid, h_mid) ? earth_terms_near(*ref, lat_mid, h_mid, vel_mid)
+    EarthTerms tm = ref != nullptr && near(*ref, lat_mid, h_mid) ? earth_terms_near(*ref, lat_mid, h_mid, vel_mid)
                                                                        : earth_terms(lat_mid, h_mid, vel_mid);
 
     // Rotation of the n-frame over the interval, zeta = (w_ie + w_en) dt (Groves eq. 5.74).
