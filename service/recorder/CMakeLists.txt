@@ -1,0 +1,13 @@
+# The recorder: LCM subscription, validation, mission lifecycle, hand-off to storage.
+add_library(geotraj_recorder
+    ingest.cpp
+    mission_book.cpp
+    plausibility.cpp
+    rate_limited_log.cpp
+    recorder.cpp
+    sample_conversion.cpp
+    series_check.cpp
+)
+target_include_directories(geotraj_recorder PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(geotraj_recorder PUBLIC geotraj_storage geotraj_lcmtypes spdlog::spdlog Threads::Threads)
+geotraj_target_settings(geotraj_recorder)

@@ -1,0 +1,252 @@
+// The recorder over real LCM (UDP multicast on loopback in a private network namespace)
+// into a real SQLite file: counts exact, missions and jobs, bad input, resume.
+#include "service/recorder/recorder.hpp"
+#include "service_test_util.hpp"
+#include "storage/database.hpp"
+#include "storage/job_queue.hpp"
+#include "storage/mission_repo.hpp"
+#include "storage/sample_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <limits>
+#include <random>
+
+namespace geotraj::recorder {
+namespace {
+
+using namespace service_test;
+using namespace std::chrono_literals;
+
+class RecorderLcm : public ::testing::Test {
+protected:
+    std::unique_ptr<Recorder> start_recorder(RecorderConfig config = {}) {
+        auto r = std::make_unique<Recorder>(kLcmUrl, db_path_, config);
+        r->start();
+        return r;
+    }
+
+    TempDir dir_;
+    std::filesystem::path db_path_ = dir_.path() / "geotraj.sqlite";
+    Publisher pub_;
+};
+
+TEST_F(RecorderLcm, StoresEveryMessageAndQueuesAJobOnClose) {
+    auto rec = start_recorder();
+    constexpr int64_t kImu = 4000; // 20 s at 200 Hz
+    constexpr int64_t kDgps = 20;
+    pub_.send("GEOTRAJ_MISSION", mission_msg("flight1", "D-GEOT", geotraj::mission_t::OPEN));
+    ASSERT_TRUE(wait_until([&] { return rec->stats().missions_opened == 1; }, 5s));
+    for (int64_t i = 0; i < kImu; ++i) {
+        pub_.send("GEOTRAJ_IMU", imu_msg("D-GEOT", i));
+        if (i % 200 == 0) {
+            pub_.send("GEOTRAJ_DGPS", dgps_msg("D-GEOT", i / 200));
+        }
+    }
+    pub_.send("GEOTRAJ_MISSION", mission_msg("flight1", "D-GEOT", geotraj::mission_t::CLOSE, kT0 + 20'000'000));
+    ASSERT_TRUE(wait_until([&] { return rec->stats().missions_closed == 1; }, 10s));
+    const RecorderStats s = rec->stats();
+    std::printf("sent %lld IMU + %lld DGPS; received %lld + %lld, stored %lld + %lld, queue full %lld\n",
+                static_cast<long long>(kImu), static_cast<long long>(kDgps), static_cast<long long>(s.imu_received),
+                static_cast<long long>(s.dgps_received), static_cast<long long>(s.imu_stored),
+                static_cast<long long>(s.dgps_stored), static_cast<long long>(s.rejected_queue_full));
+    EXPECT_EQ(s.imu_received, kImu);
+    EXPECT_EQ(s.dgps_received, kDgps);
+    EXPECT_EQ(s.imu_stored, kImu);
+    EXPECT_EQ(s.dgps_stored, kDgps);
+    EXPECT_EQ(s.jobs_queued, 1);
+    EXPECT_TRUE(s.open.empty());
+    rec->stop();
+
+    storage::Database db(db_path_);
+    storage::MissionRepo missions(db);
+    const auto m = missions.find_by_name("flight1");
+    ASSERT_TRUE(m);
+    EXPECT_EQ(m->state, storage::MissionState::Closed);
+    EXPECT_EQ(m->closed_utime, kT0 + 20'000'000);
+    storage::SampleReader reader(db);
+    EXPECT_EQ(reader.count_imu(m->id), kImu);
+    EXPECT_EQ(reader.count_dgps(m->id), kDgps);
+    const auto fixes = reader.read_dgps(m->id);
+    ASSERT_EQ(fixes.size(), static_cast<size_t>(kDgps));
+    EXPECT_NEAR(fixes[0].lat_rad, 48.0 * 3.141592653589793 / 180.0, 1e-12); // degrees -> radians
+    storage::JobQueue jobs(db);
+    const auto list = jobs.jobs_of(m->id);
+    ASSERT_EQ(list.size(), 1u);
+    EXPECT_EQ(list[0].state, storage::JobState::Queued);
+}
+
+TEST_F(RecorderLcm, BadInputIsCountedByReasonAndNeverStored) {
+    auto rec = start_recorder();
+    std::mt19937 rng(12345);
+    std::uniform_int_distribution<int> len(1, 300), byte(0, 255);
+    constexpr int kRandom = 50;
+    for (const char *channel : {"GEOTRAJ_IMU", "GEOTRAJ_DGPS", "GEOTRAJ_MISSION"}) {
+        for (int k = 0; k < kRandom; ++k) {
+            std::vector<uint8_t> bytes(static_cast<size_t>(len(rng)));
+            for (auto &b : bytes) {
+                b = static_cast<uint8_t>(byte(rng));
+            }
+            pub_.send_raw(channel, bytes);
+        }
+    }
+    // No mission yet: 10 IMU and 3 DGPS.
+    for (int64_t i = 0; i < 10; ++i) {
+        pub_.send("GEOTRAJ_IMU", imu_msg("P1", i));
+    }
+    for (int64_t i = 0; i < 3; ++i) {
+        pub_.send("GEOTRAJ_DGPS", dgps_msg("P1", i));
+    }
+    pub_.send("GEOTRAJ_MISSION", mission_msg("bad1", "P1", geotraj::mission_t::OPEN));
+    ASSERT_TRUE(wait_until([&] { return rec->stats().missions_opened == 1; }, 5s));
+    int64_t good_imu = 0, good_dgps = 0, sent_imu = 10, sent_dgps = 3;
+    auto imu = [&](geotraj::imu_t m) {
+        pub_.send("GEOTRAJ_IMU", m);
+        ++sent_imu;
+    };
+    auto dgps = [&](geotraj::dgps_t m) {
+        pub_.send("GEOTRAJ_DGPS", m);
+        ++sent_dgps;
+    };
+    for (int64_t i = 100; i < 200; ++i) { // good
+        imu(imu_msg("P1", i));
+        ++good_imu;
+    }
+    imu(imu_msg("P1", 199)); // duplicate
+    imu(imu_msg("P1", 150)); // out of order
+    auto nan = imu_msg("P1", 200);
+    nan.dvel[1] = std::numeric_limits<double>::quiet_NaN();
+    imu(nan); // invalid
+    auto absurd = imu_msg("P1", 201);
+    absurd.dtheta[2] = 1e6;
+    imu(absurd);             // invalid
+    imu(imu_msg("P1", 210)); // good, seq gap: 200..209 missing (10)
+    ++good_imu;
+    dgps(dgps_msg("P1", 5));
+    dgps(dgps_msg("P1", 6));
+    dgps(dgps_msg("P1", 6)); // duplicate
+    dgps(dgps_msg("P1", 4)); // out of order
+    auto far = dgps_msg("P1", 7);
+    far.lat_deg = 123.0;
+    dgps(far); // invalid
+    auto inf = dgps_msg("P1", 8);
+    inf.std_d_m = std::numeric_limits<double>::infinity();
+    dgps(inf);                // invalid
+    dgps(dgps_msg("P1", 10)); // good, seq gap: 7..9 missing (3)
+    good_dgps += 3;
+    imu(imu_msg("OTHER", 5)); // a source with no mission
+    pub_.send("GEOTRAJ_MISSION", mission_msg("bad1", "P1", geotraj::mission_t::CLOSE, kT0 + 60'000'000));
+    ASSERT_TRUE(wait_until([&] { return rec->stats().missions_closed == 1; }, 10s));
+
+    const RecorderStats s = rec->stats();
+    std::printf("received %lld IMU, %lld DGPS, %lld mission; stored %lld + %lld; undecodable %lld, invalid %lld, "
+                "duplicate %lld, out of order %lld, no mission %lld, missing by seq %lld\n",
+                static_cast<long long>(s.imu_received), static_cast<long long>(s.dgps_received),
+                static_cast<long long>(s.mission_received), static_cast<long long>(s.imu_stored),
+                static_cast<long long>(s.dgps_stored), static_cast<long long>(s.rejected_undecodable),
+                static_cast<long long>(s.rejected_invalid), static_cast<long long>(s.rejected_duplicate),
+                static_cast<long long>(s.rejected_out_of_order), static_cast<long long>(s.rejected_no_mission),
+                static_cast<long long>(s.missing_by_seq));
+    EXPECT_EQ(s.imu_received, kRandom + sent_imu);
+    EXPECT_EQ(s.dgps_received, kRandom + sent_dgps);
+    EXPECT_EQ(s.mission_received, kRandom + 2);
+    EXPECT_EQ(s.rejected_undecodable, 3 * kRandom);
+    EXPECT_EQ(s.rejected_no_mission, 10 + 3 + 1);
+    EXPECT_EQ(s.rejected_duplicate, 2);
+    EXPECT_EQ(s.rejected_out_of_order, 2);
+    EXPECT_EQ(s.rejected_invalid, 4);
+    EXPECT_EQ(s.missing_by_seq, 10 + 3);
+    EXPECT_EQ(s.rejected_queue_full, 0);
+    EXPECT_EQ(s.imu_stored, good_imu);
+    EXPECT_EQ(s.dgps_stored, good_dgps);
+    rec->stop();
+
+    storage::Database db(db_path_);
+    storage::MissionRepo missions(db);
+    const auto m = missions.find_by_name("bad1");
+    ASSERT_TRUE(m);
+    storage::SampleReader reader(db);
+    EXPECT_EQ(reader.count_imu(m->id), good_imu);
+    EXPECT_EQ(reader.count_dgps(m->id), good_dgps);
+}
+
+TEST_F(RecorderLcm, IdleMissionClosesByItselfAndAbortQueuesNothing) {
+    RecorderConfig config;
+    config.auto_close_after = 300ms;
+    auto rec = start_recorder(config);
+    pub_.send("GEOTRAJ_MISSION", mission_msg("idle", "A", geotraj::mission_t::OPEN));
+    pub_.send("GEOTRAJ_MISSION", mission_msg("aborted", "B", geotraj::mission_t::OPEN));
+    for (int64_t i = 0; i < 50; ++i) {
+        pub_.send("GEOTRAJ_IMU", imu_msg("A", i));
+        pub_.send("GEOTRAJ_IMU", imu_msg("B", i));
+    }
+    pub_.send("GEOTRAJ_MISSION", mission_msg("aborted", "B", geotraj::mission_t::ABORT));
+    ASSERT_TRUE(
+        wait_until([&] { return rec->stats().missions_closed == 1 && rec->stats().missions_aborted == 1; }, 5s));
+    EXPECT_EQ(rec->stats().jobs_queued, 1);
+    rec->stop();
+    storage::Database db(db_path_);
+    storage::MissionRepo missions(db);
+    storage::JobQueue jobs(db);
+    const auto idle = missions.find_by_name("idle");
+    const auto aborted = missions.find_by_name("aborted");
+    ASSERT_TRUE(idle && aborted);
+    EXPECT_EQ(idle->state, storage::MissionState::Closed);
+    EXPECT_EQ(idle->closed_utime, kT0 + 49 * kImuPeriodUs); // its last sample's own time
+    EXPECT_EQ(aborted->state, storage::MissionState::Aborted);
+    EXPECT_EQ(jobs.jobs_of(idle->id).size(), 1u);
+    EXPECT_TRUE(jobs.jobs_of(aborted->id).empty());
+}
+
+TEST_F(RecorderLcm, RestartResumesTheOpenMissionWithoutDuplicates) {
+    {
+        auto rec = start_recorder();
+        pub_.send("GEOTRAJ_MISSION", mission_msg("resumed", "R", geotraj::mission_t::OPEN));
+        ASSERT_TRUE(wait_until([&] { return rec->stats().missions_opened == 1; }, 5s));
+        for (int64_t i = 0; i < 300; ++i) {
+            pub_.send("GEOTRAJ_IMU", imu_msg("R", i));
+        }
+        ASSERT_TRUE(wait_until([&] { return rec->stats().imu_stored == 300; }, 5s));
+    } // stopped without a CLOSE
+    auto rec = start_recorder();
+    ASSERT_EQ(rec->stats().open.size(), 1u);
+    EXPECT_EQ(rec->stats().open[0].mission, "resumed");
+    for (int64_t i = 0; i < 500; ++i) { // the first 300 again, then 200 new
+        pub_.send("GEOTRAJ_IMU", imu_msg("R", i));
+    }
+    pub_.send("GEOTRAJ_MISSION", mission_msg("resumed", "R", geotraj::mission_t::CLOSE));
+    ASSERT_TRUE(wait_until([&] { return rec->stats().missions_closed == 1; }, 10s));
+    const RecorderStats s = rec->stats();
+    EXPECT_EQ(s.imu_stored, 200);
+    EXPECT_EQ(s.rejected_duplicate + s.rejected_out_of_order, 300);
+    rec->stop();
+    storage::Database db(db_path_);
+    storage::SampleReader reader(db);
+    storage::MissionRepo missions(db);
+    EXPECT_EQ(reader.count_imu(missions.find_by_name("resumed")->id), 500);
+}
+
+TEST_F(RecorderLcm, ReprocessQueuesAnotherJobWithItsSettings) {
+    auto rec = start_recorder();
+    pub_.send("GEOTRAJ_MISSION", mission_msg("again", "S", geotraj::mission_t::OPEN));
+    pub_.send("GEOTRAJ_IMU", imu_msg("S", 0));
+    pub_.send("GEOTRAJ_MISSION", mission_msg("again", "S", geotraj::mission_t::CLOSE));
+    auto re = mission_msg("again", "", geotraj::mission_t::REPROCESS);
+    re.num_settings = 1;
+    re.setting_keys = {"arc_length_s"};
+    re.setting_values = {"30"};
+    pub_.send("GEOTRAJ_MISSION", re);
+    ASSERT_TRUE(wait_until([&] { return rec->stats().jobs_queued == 2; }, 5s));
+    rec->stop();
+    storage::Database db(db_path_);
+    storage::MissionRepo missions(db);
+    storage::JobQueue jobs(db);
+    const auto list = jobs.jobs_of(missions.find_by_name("again")->id);
+    ASSERT_EQ(list.size(), 2u);
+    EXPECT_TRUE(list[0].settings.empty());
+    EXPECT_EQ(list[1].settings.at("arc_length_s"), "30");
+}
+
+} // namespace
+} // namespace geotraj::recorder
