@@ -7,6 +7,7 @@ add_library(geotraj_recorder
     recorder.cpp
     sample_conversion.cpp
     series_check.cpp
+    status_message.cpp
 )
 target_include_directories(geotraj_recorder PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(geotraj_recorder PUBLIC geotraj_storage geotraj_lcmtypes spdlog::spdlog Threads::Threads)

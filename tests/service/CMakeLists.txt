@@ -13,3 +13,9 @@ endfunction()
 
 geotraj_netns_test(service_recorder_lcm_test recorder_lcm_test.cpp)
 target_link_libraries(service_recorder_lcm_test PRIVATE geotraj_recorder)
+
+# geotrajd as a child process: end to end, bad input, SIGTERM, kill -9 and restart.
+geotraj_netns_test(service_geotrajd_test geotrajd_test.cpp)
+target_link_libraries(service_geotrajd_test PRIVATE geotraj_storage geotraj_lcmtypes Threads::Threads)
+target_compile_definitions(service_geotrajd_test PRIVATE GEOTRAJD_PATH="$<TARGET_FILE:geotrajd>")
+add_dependencies(service_geotrajd_test geotrajd)

@@ -1,0 +1,43 @@
+# geotrajd configuration. Every key is optional: a missing key takes the default shown.
+# Command-line --db and --lcm-url override `database` and `lcm_url`.
+
+# The SQLite database file (created and migrated on first start).
+database: /var/lib/geotraj/geotraj.sqlite
+
+# LCM URL. recv_buf_size enlarges the kernel receive buffer (capped by net.core.rmem_max);
+# ttl=0 keeps the multicast on this machine.
+lcm_url: "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+
+# Channel names (lcmtypes/channels.md).
+channels:
+  imu: GEOTRAJ_IMU
+  dgps: GEOTRAJ_DGPS
+  mission: GEOTRAJ_MISSION
+  trajectory: GEOTRAJ_TRAJECTORY
+  solution: GEOTRAJ_SOLUTION
+  status: GEOTRAJ_STATUS
+
+recorder:
+  # A recording mission that receives nothing for this long (s, wall time) closes by itself.
+  auto_close_s: 30
+  # The service's queue between the LCM thread and the database writer, messages.
+  queue_capacity: 200000
+  # LCM's own queue per subscription, messages (LCM's default of 30 drops silently).
+  lcm_queue_capacity: 100000
+  # The writer commits at least this often, ms (at most 200).
+  flush_interval_ms: 100
+  # Interval of the status_t heartbeat, s.
+  heartbeat_s: 1
+
+log:
+  # trace, debug, info, warning, error, critical, off
+  level: info
+  # Also log to this file (empty: stderr only, which systemd sends to the journal).
+  file: ""
+
+# Engine settings of every job (keys of adjust::apply_setting, as in `geotraj adjust --set`);
+# a mission's own settings and a reprocess request's overrides take precedence.
+engine:
+  sensor_errors: bias+scale
+  arc_length_s: 60
+  max_iterations: 20
