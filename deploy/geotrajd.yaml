@@ -29,6 +29,12 @@ recorder:
   # Interval of the status_t heartbeat, s.
   heartbeat_s: 1
 
+worker:
+  # Process closed missions in this service (false: only record; jobs wait in the queue).
+  enabled: true
+  # How often an idle worker looks for a queued job, ms.
+  poll_interval_ms: 200
+
 log:
   # trace, debug, info, warning, error, critical, off
   level: info

@@ -4,12 +4,15 @@
 //
 // Reads the YAML config (every key has a default, deploy/geotrajd.yaml lists them), checks
 // the database file's integrity, re-queues jobs a crash left running, resumes the missions
-// still recording and records until SIGINT/SIGTERM; publishes status_t at 1 Hz. On a
-// signal it stops receiving, commits what it holds and exits 0.
+// still recording, records and processes closed missions (worker) until SIGINT/SIGTERM;
+// publishes status_t at 1 Hz. On a signal it stops receiving, commits what it holds, lets
+// a job in progress finish its transaction and exits 0.
 #include "service/adjust/adjust_config.hpp"
 #include "service/recorder/recorder.hpp"
 #include "service/recorder/recorder_config.hpp"
 #include "service/recorder/status_message.hpp"
+#include "service/worker/worker.hpp"
+#include "service/worker/worker_config.hpp"
 #include "storage/clock.hpp"
 #include "storage/database.hpp"
 #include "storage/job_queue.hpp"
@@ -53,6 +56,8 @@ struct DaemonConfig {
     std::string solution_channel = geotraj::channels::kSolution;
     std::string status_channel = geotraj::channels::kStatus;
     std::chrono::milliseconds heartbeat_interval{1000};
+    bool worker_enabled = true;
+    std::chrono::milliseconds worker_poll_interval{200};
     std::string log_level = "info";
     std::string log_file; // empty: stderr only
     // Engine settings (adjust::apply_setting keys) as text, checked at start-up.
@@ -172,6 +177,19 @@ DaemonConfig load_config(const std::string &path) {
                                    c.heartbeat_interval = std::chrono::milliseconds(std::llround(x * 1000));
                                }
                            });
+        } else if (key == "worker") {
+            for_each_entry(path, v, key, {"enabled", "poll_interval_ms"},
+                           [&](const std::string &k, const YAML::Node &n) {
+                               if (k == "enabled") {
+                                   const std::string text = scalar(path, n, k);
+                                   if (text != "true" && text != "false") {
+                                       config_error(path, n, "'worker.enabled' must be true or false");
+                                   }
+                                   c.worker_enabled = text == "true";
+                               } else {
+                                   c.worker_poll_interval = std::chrono::milliseconds(std::llround(number(path, n, k)));
+                               }
+                           });
         } else if (key == "log") {
             for_each_entry(path, v, key, {"level", "file"}, [&](const std::string &k, const YAML::Node &n) {
                 (k == "level" ? c.log_level : c.log_file) = n.IsNull() ? std::string() : scalar(path, n, k);
@@ -269,7 +287,16 @@ int run(const DaemonConfig &c) {
     geotraj::recorder::Recorder recorder(c.lcm_url, c.database, c.recorder);
     geotraj::storage::Database status_db(c.database);
     geotraj::storage::JobQueue jobs(status_db);
+    geotraj::worker::WorkerConfig worker_config;
+    worker_config.engine = c.engine;
+    worker_config.trajectory_channel = c.trajectory_channel;
+    worker_config.solution_channel = c.solution_channel;
+    worker_config.poll_interval = c.worker_poll_interval;
+    geotraj::worker::Worker worker(c.lcm_url, c.database, worker_config);
     recorder.start();
+    if (c.worker_enabled) {
+        worker.start();
+    }
     spdlog::info("geotrajd running: LCM {}, database {}", c.lcm_url, c.database);
 
     auto next_beat = std::chrono::steady_clock::now();
@@ -290,6 +317,7 @@ int run(const DaemonConfig &c) {
     }
     spdlog::info("stop requested: committing and shutting down");
     recorder.stop();
+    worker.stop(); // a job in progress is finished and stored first
     const auto s = recorder.stats();
     spdlog::info("geotrajd stopped: stored {} IMU samples and {} DGPS fixes this run", s.imu_stored, s.dgps_stored);
     return 0;

@@ -128,4 +128,47 @@ private:
     int64_t count_ = 0;
 };
 
+// Collects every message of one type on one channel.
+template <class Message> class Collector {
+public:
+    explicit Collector(const std::string &channel) : lcm_(kLcmUrl) {
+        if (!lcm_.good()) {
+            throw std::runtime_error("cannot open LCM at " + kLcmUrl);
+        }
+        lcm_.subscribe(channel, &Collector::on_message, this)->setQueueCapacity(100'000);
+        thread_ = std::thread([this] {
+            while (!stop_) {
+                lcm_.handleTimeout(20);
+            }
+        });
+    }
+    ~Collector() {
+        stop_ = true;
+        thread_.join();
+    }
+    Collector(const Collector &) = delete;
+    Collector &operator=(const Collector &) = delete;
+
+    std::vector<Message> messages() {
+        std::lock_guard lock(mutex_);
+        return messages_;
+    }
+    size_t size() {
+        std::lock_guard lock(mutex_);
+        return messages_.size();
+    }
+
+private:
+    void on_message(const lcm::ReceiveBuffer *, const std::string &, const Message *msg) {
+        std::lock_guard lock(mutex_);
+        messages_.push_back(*msg);
+    }
+
+    lcm::LCM lcm_;
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+    std::mutex mutex_;
+    std::vector<Message> messages_;
+};
+
 } // namespace geotraj::service_test

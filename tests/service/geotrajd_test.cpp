@@ -1,15 +1,21 @@
 // geotrajd as a process: real LCM in a private network namespace, a real SQLite file.
 // End to end with bad input mixed in (status_t counters match what was sent), SIGTERM
 // exits 0, and kill -9 mid-stream followed by a restart loses and duplicates nothing.
+#include "../adjust/scenario.hpp"
 #include "daemon_process.hpp"
+#include "service/adjust/unknowns.hpp"
 #include "service_test_util.hpp"
 #include "storage/database.hpp"
 #include "storage/job_queue.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/sample_reader.hpp"
 
+#include <geotraj/solution_t.hpp>
+#include <geotraj/trajectory_t.hpp>
+
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -20,6 +26,41 @@ namespace geotraj::service_test {
 namespace {
 
 using namespace std::chrono_literals;
+
+geotraj::imu_t to_message(const nav::ImuSample &s, const std::string &source, int64_t seq) {
+    geotraj::imu_t m;
+    m.utime = s.utime;
+    m.seq = seq;
+    m.source = source;
+    m.dt = s.dt_s;
+    for (int k = 0; k < 3; ++k) {
+        m.dtheta[k] = s.dtheta_b[k];
+        m.dvel[k] = s.dvel_b[k];
+    }
+    return m;
+}
+
+geotraj::dgps_t to_message(const nav::DgpsFix &f, const std::string &source, int64_t seq) {
+    constexpr double kDeg = 180.0 / 3.141592653589793;
+    geotraj::dgps_t m;
+    m.utime = f.utime;
+    m.seq = seq;
+    m.source = source;
+    m.lat_deg = f.pos.lat_rad * kDeg;
+    m.lon_deg = f.pos.lon_rad * kDeg;
+    m.height_m = f.pos.h_m;
+    m.std_n_m = f.std_ned_m[0];
+    m.std_e_m = f.std_ned_m[1];
+    m.std_d_m = f.std_ned_m[2];
+    m.has_velocity = f.has_velocity;
+    for (int k = 0; k < 3; ++k) {
+        m.vel_ned[k] = f.vel_n[k];
+        m.std_vel_ned_mps[k] = f.has_velocity ? f.std_vel_ned_mps[k] : 0.0;
+    }
+    m.fix_type = static_cast<int8_t>(f.fix_type);
+    m.num_sats = static_cast<int16_t>(f.num_sats);
+    return m;
+}
 
 class Geotrajd : public ::testing::Test {
 protected:
@@ -35,7 +76,8 @@ protected:
     void TearDown() override {
         if (HasFailure()) {
             std::ifstream log(log_path_);
-            std::printf("---- geotrajd log ----\n%s\n", std::string(std::istreambuf_iterator<char>(log), {}).c_str());
+            const std::string text(std::istreambuf_iterator<char>(log), {});
+            std::printf("---- geotrajd log (%s, %zu bytes) ----\n%s\n", log_path_.c_str(), text.size(), text.c_str());
         }
     }
 
@@ -102,7 +144,8 @@ TEST_F(Geotrajd, RecordsAMissionWithBadInputMixedInAndStopsCleanlyOnSigterm) {
     ASSERT_TRUE(wait_until(
         [&] {
             auto s = status_.latest();
-            return s && s->imu_stored == kImu && s->dgps_stored == kDgps && s->jobs_queued == 1 && s->num_open == 0;
+            return s && s->imu_stored == kImu && s->dgps_stored == kDgps && s->num_open == 0 &&
+                   s->jobs_queued + s->jobs_running + s->jobs_done + s->jobs_failed == 1;
         },
         10s));
     const geotraj::status_t s = *status_.latest();
@@ -134,13 +177,12 @@ TEST_F(Geotrajd, RecordsAMissionWithBadInputMixedInAndStopsCleanlyOnSigterm) {
     storage::MissionRepo missions(db);
     const auto m = missions.find_by_name("flight");
     ASSERT_TRUE(m);
-    EXPECT_EQ(m->state, storage::MissionState::Closed);
+    EXPECT_NE(m->state, storage::MissionState::Recording); // closed, and maybe processed by now
     storage::SampleReader reader(db);
     EXPECT_EQ(reader.count_imu(m->id), kImu);
     EXPECT_EQ(reader.count_dgps(m->id), kDgps);
     storage::JobQueue jobs(db);
     ASSERT_EQ(jobs.jobs_of(m->id).size(), 1u);
-    EXPECT_EQ(jobs.jobs_of(m->id)[0].state, storage::JobState::Queued);
 }
 
 TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
@@ -173,6 +215,7 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
 
     std::set<int64_t> committed;
     int64_t mission_id = 0;
+    int64_t earlier_job = 0;
     {
         storage::Database db(db_path_);
         storage::MissionRepo missions(db);
@@ -187,22 +230,20 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
         const auto other = missions.create("earlier", "E", kT0);
         missions.close(other.id, kT0 + 1);
         storage::JobQueue jobs(db);
-        jobs.enqueue(other.id);
+        earlier_job = jobs.enqueue(other.id).id;
         ASSERT_TRUE(jobs.claim_next());
     }
 
     daemon = start();
     EXPECT_EQ(status_.latest()->num_open, 1); // the mission resumed
-    EXPECT_EQ(status_.latest()->jobs_queued, 1);
-    EXPECT_EQ(status_.latest()->jobs_running, 0);
-    for (int64_t i = 0; i < kImu; ++i) { // the whole stream again
+    for (int64_t i = 0; i < kImu; ++i) {      // the whole stream again
         pub_.send("GEOTRAJ_IMU", imu_msg("C", i));
     }
     pub_.send("GEOTRAJ_MISSION", mission_msg("crash", "C", geotraj::mission_t::CLOSE));
     ASSERT_TRUE(wait_until(
         [&] {
             auto s = status_.latest();
-            return s && s->num_open == 0 && s->jobs_queued == 2;
+            return s && s->num_open == 0 && s->jobs_done + s->jobs_failed == 2;
         },
         10s));
     const geotraj::status_t s = *status_.latest();
@@ -226,7 +267,96 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
     }
     EXPECT_EQ(s.imu_stored + static_cast<int64_t>(committed.size()), kImu);
     EXPECT_EQ(s.rejected_duplicate + s.rejected_out_of_order, static_cast<int64_t>(committed.size()));
-    EXPECT_EQ(storage::MissionRepo(db).find(mission_id)->state, storage::MissionState::Closed);
+    // Both jobs ran after the restart and failed with a reason (neither mission has DGPS);
+    // the one left running was claimed a second time.
+    storage::JobQueue jobs(db);
+    const auto earlier = jobs.find(earlier_job);
+    EXPECT_EQ(earlier->attempts, 2);
+    EXPECT_EQ(earlier->state, storage::JobState::Failed);
+    const auto crash_jobs = jobs.jobs_of(mission_id);
+    ASSERT_EQ(crash_jobs.size(), 1u);
+    EXPECT_EQ(crash_jobs[0].state, storage::JobState::Failed);
+    EXPECT_EQ(crash_jobs[0].error_message, "no DGPS data: the mission has no DGPS fixes");
+    EXPECT_EQ(storage::MissionRepo(db).find(mission_id)->state, storage::MissionState::Failed);
+}
+
+TEST_F(Geotrajd, ProcessesAReplayedSimulatedFlightAndPublishesEveryChunkAndTheSolution) {
+    nav::ImuSimConfig imu_config = nav::imu_preset("bias-only");
+    imu_config.rate_hz = 100.0;
+    nav::FlightPlan plan = test::survey_plan(240.0, 2);
+    plan.line_length_m = 3000.0;
+    const test::Flight flight = test::simulate_flight(plan, imu_config, nav::DgpsSimConfig{});
+    std::ofstream(config_path_) << "lcm_url: \"" + kLcmUrl +
+                                       "\"\nrecorder:\n  heartbeat_s: 0.2\n"
+                                       "engine:\n  arc_length_s: 60\n  sensor_errors: bias\n";
+    auto daemon = start();
+    Collector<geotraj::trajectory_t> chunks("GEOTRAJ_TRAJECTORY");
+    Collector<geotraj::solution_t> solutions("GEOTRAJ_SOLUTION");
+
+    const auto &imu = flight.imu.samples;
+    const auto &fixes = flight.dgps.fixes;
+    pub_.send("GEOTRAJ_MISSION", mission_msg("sim", "SIM", geotraj::mission_t::OPEN, imu.front().utime));
+    size_t d = 0;
+    const auto t_start = std::chrono::steady_clock::now();
+    for (size_t i = 0; i < imu.size(); ++i) {
+        while (d < fixes.size() && fixes[d].utime <= imu[i].utime) {
+            pub_.send("GEOTRAJ_DGPS", to_message(fixes[d], "SIM", static_cast<int64_t>(d)));
+            ++d;
+        }
+        pub_.send("GEOTRAJ_IMU", to_message(imu[i], "SIM", static_cast<int64_t>(i)));
+    }
+    while (d < fixes.size()) {
+        pub_.send("GEOTRAJ_DGPS", to_message(fixes[d], "SIM", static_cast<int64_t>(d)));
+        ++d;
+    }
+    const double send_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    pub_.send("GEOTRAJ_MISSION", mission_msg("sim", "SIM", geotraj::mission_t::CLOSE, imu.back().utime));
+    const auto t_close = std::chrono::steady_clock::now();
+    ASSERT_TRUE(wait_until([&] { return solutions.size() == 1; }, 30s));
+    const double latency_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_close).count();
+    const geotraj::solution_t solution = solutions.messages()[0];
+    ASSERT_EQ(solution.status, geotraj::solution_t::STATUS_OK) << solution.message;
+    ASSERT_TRUE(wait_until(
+        [&] {
+            auto s = status_.latest();
+            return s && s->jobs_done == 1;
+        },
+        5s));
+    const geotraj::status_t status = *status_.latest();
+    EXPECT_EQ(status.imu_stored, static_cast<int64_t>(imu.size()));
+    EXPECT_EQ(status.dgps_stored, static_cast<int64_t>(fixes.size()));
+    EXPECT_EQ(solution.imu_samples, static_cast<int64_t>(imu.size()));
+
+    const auto received = chunks.messages();
+    ASSERT_EQ(static_cast<int32_t>(received.size()), solution.chunk_count);
+    int64_t epochs = 0;
+    double sum_sq = 0.0, max_err = 0.0;
+    constexpr double kRad = 3.141592653589793 / 180.0;
+    for (size_t c = 0; c < received.size(); ++c) {
+        const auto &chunk = received[c];
+        EXPECT_EQ(chunk.chunk_index, static_cast<int32_t>(c));
+        EXPECT_EQ(chunk.solution_id, solution.solution_id);
+        for (size_t k = 0; k < static_cast<size_t>(chunk.n); ++k) {
+            const double t = static_cast<double>(chunk.utime[k] - imu_config.t0_utime) * 1e-6;
+            const nav::NavState truth = nav::truth_state(flight.traj, t, imu_config.t0_utime);
+            const nav::Geodetic p{chunk.lat_deg[k] * kRad, chunk.lon_deg[k] * kRad, chunk.height_m[k]};
+            const double err = adjust::position_difference_ned(p, truth.pos).norm();
+            sum_sq += err * err;
+            max_err = std::max(max_err, err);
+        }
+        epochs += chunk.n;
+    }
+    EXPECT_EQ(epochs, solution.trajectory_epochs);
+    const double rms = std::sqrt(sum_sq / static_cast<double>(epochs));
+    std::printf("simulated flight: %zu IMU + %zu DGPS sent in %.2f s, stored %lld + %lld; solution %lld: %lld "
+                "epochs in %d chunks, sigma0 %.3f, %d iterations; position error vs truth rms %.3f m, max %.3f m; "
+                "CLOSE to solution %.2f s\n",
+                imu.size(), fixes.size(), send_s, static_cast<long long>(status.imu_stored),
+                static_cast<long long>(status.dgps_stored), static_cast<long long>(solution.solution_id),
+                static_cast<long long>(solution.trajectory_epochs), solution.chunk_count, solution.sigma0,
+                solution.iterations, rms, max_err, latency_s);
+    EXPECT_LT(rms, 0.5);
+    EXPECT_EQ(daemon->stop(SIGTERM), 0);
 }
 
 TEST_F(Geotrajd, RefusesABadConfigWithAReadableReason) {

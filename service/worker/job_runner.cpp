@@ -1,0 +1,120 @@
+#include "service/worker/job_runner.hpp"
+
+#include "service/adjust/adjust_config.hpp"
+#include "service/adjust/adjust_error.hpp"
+#include "service/adjust/adjustment.hpp"
+#include "service/worker/mission_input.hpp"
+#include "service/worker/solution_message.hpp"
+#include "service/worker/solution_rows.hpp"
+#include "service/worker/trajectory_chunks.hpp"
+#include "storage/database.hpp"
+#include "storage/job_queue.hpp"
+#include "storage/mission_repo.hpp"
+#include "storage/solution_repo.hpp"
+#include "storage/transaction.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+namespace geotraj::worker {
+namespace {
+
+adjust::AdjustConfig job_settings(const WorkerConfig &config, const storage::Settings &mission,
+                                  const storage::Settings &overrides) {
+    adjust::AdjustConfig c;
+    for (const auto *settings : {&config.engine, &mission, &overrides}) {
+        for (const auto &[key, value] : *settings) {
+            adjust::apply_setting(c, key, value);
+        }
+    }
+    adjust::validate(c);
+    return c;
+}
+
+} // namespace
+
+JobRunner::JobRunner(storage::Database &db, WorkerConfig config, Publisher publisher)
+    : db_(db), config_(std::move(config)), publisher_(std::move(publisher)) {}
+
+std::optional<JobOutcome> JobRunner::run_next() {
+    storage::JobQueue jobs(db_);
+    storage::MissionRepo missions(db_);
+    storage::SolutionRepo solutions(db_);
+    const std::optional<storage::JobRow> job = jobs.claim_next();
+    if (!job) {
+        return std::nullopt;
+    }
+    const storage::MissionRow mission = missions.get(job->mission_id);
+    spdlog::info("job {}: processing mission '{}' (attempt {})", job->id, mission.name, job->attempts);
+    missions.set_state(mission.id, storage::MissionState::Processing);
+    const auto started = std::chrono::steady_clock::now();
+    auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+
+    JobOutcome outcome;
+    outcome.job_id = job->id;
+    std::string failure;
+    adjust::AdjustResult result;
+    try {
+        const adjust::AdjustConfig settings = job_settings(config_, missions.settings(mission.id), job->settings);
+        const adjust::AdjustInput input = load_mission_input(db_, mission.id);
+        result = adjust::run_adjustment(input, settings,
+                                        [&](const std::string &line) { spdlog::debug("job {}: {}", job->id, line); });
+    } catch (const adjust::AdjustError &e) {
+        failure = e.what();
+    } catch (const std::invalid_argument &e) {
+        failure = std::string("bad setting: ") + e.what();
+    }
+
+    if (!failure.empty()) {
+        const storage::SolutionRow row = failed_row(mission.id, job->id, failure, seconds());
+        storage::Transaction tx(db_);
+        outcome.solution_id = solutions.store(row, std::vector<storage::TrajectoryEpochRow>{}, {}, {});
+        jobs.mark_failed(job->id, failure, outcome.solution_id);
+        missions.set_state(mission.id, storage::MissionState::Failed);
+        tx.commit();
+        spdlog::warn("job {}: mission '{}' failed: {}", job->id, mission.name, failure);
+        if (publisher_.solution) {
+            publisher_.solution(solution_message(mission.name, outcome.solution_id, row, {}, 0, db_.now_utime()));
+        }
+        return outcome;
+    }
+
+    std::vector<storage::TrajectoryEpochRow> epochs;
+    epochs.reserve(result.trajectory.size());
+    for (const adjust::TrajectoryEpoch &e : result.trajectory) {
+        epochs.push_back(epoch_row(e));
+    }
+    const std::vector<storage::SensorErrorRow> errors = sensor_error_rows(result);
+    storage::SolutionRow row = summary_row(result, mission.id, job->id);
+    row.processing_time_s = seconds();
+    {
+        storage::Transaction tx(db_);
+        outcome.solution_id = solutions.store(row, epochs, residual_rows(result), errors);
+        jobs.mark_done(job->id, outcome.solution_id);
+        missions.set_state(mission.id, storage::MissionState::Processed);
+        tx.commit();
+    }
+    row.trajectory_epochs = static_cast<int64_t>(epochs.size());
+    outcome.ok = true;
+    spdlog::info("job {}: mission '{}' solved: {} epochs, sigma0 {:.3f}, {} iterations, {:.1f} s", job->id,
+                 mission.name, epochs.size(), row.sigma0, row.iterations, row.processing_time_s);
+
+    const int per_chunk = epochs_per_chunk(mission.name, config_.trajectory_channel, config_.max_datagram_bytes);
+    const auto chunks = trajectory_chunks(mission.name, outcome.solution_id, epochs, per_chunk);
+    if (publisher_.trajectory) {
+        for (const auto &chunk : chunks) {
+            publisher_.trajectory(chunk);
+            std::this_thread::sleep_for(config_.chunk_interval);
+        }
+    }
+    if (publisher_.solution) {
+        publisher_.solution(solution_message(mission.name, outcome.solution_id, row, errors,
+                                             static_cast<int32_t>(chunks.size()), db_.now_utime()));
+    }
+    return outcome;
+}
+
+} // namespace geotraj::worker

@@ -1,0 +1,28 @@
+// A stored trajectory as geotraj.trajectory_t chunks that each fit one UDP datagram.
+#pragma once
+
+#include "storage/solution.hpp"
+
+#include <geotraj/trajectory_t.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace geotraj::worker {
+
+// Epochs per chunk so that a chunk published on `channel` (LCM header, channel name and
+// message) stays within max_datagram_bytes; throws std::invalid_argument when not even one fits.
+int epochs_per_chunk(const std::string &mission, const std::string &channel, int max_datagram_bytes);
+
+// The chunks in order, chunk_count set in each (degrees for angles, as the message says).
+std::vector<geotraj::trajectory_t> trajectory_chunks(const std::string &mission, int64_t solution_id,
+                                                     const std::vector<storage::TrajectoryEpochRow> &epochs,
+                                                     int epochs_per_chunk);
+
+// Bytes of the datagram LCM 1.3.1 sends for a message of `encoded_size` on `channel`.
+inline int datagram_bytes(const std::string &channel, int encoded_size) {
+    return 8 + static_cast<int>(channel.size()) + 1 + encoded_size; // magic, sequence, channel, NUL
+}
+
+} // namespace geotraj::worker

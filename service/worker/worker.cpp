@@ -1,0 +1,64 @@
+#include "service/worker/worker.hpp"
+
+#include "service/worker/job_runner.hpp"
+#include "storage/database.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <stdexcept>
+
+namespace geotraj::worker {
+
+Worker::Worker(std::string lcm_url, std::filesystem::path db_path, WorkerConfig config)
+    : lcm_url_(std::move(lcm_url)), db_path_(std::move(db_path)), config_(std::move(config)) {}
+
+Worker::~Worker() { stop(); }
+
+void Worker::start() {
+    if (!thread_.joinable()) {
+        stop_ = false;
+        thread_ = std::thread([this] { loop(); });
+    }
+}
+
+void Worker::stop() {
+    stop_ = true;
+    if (thread_.joinable()) {
+        thread_.join();
+    }
+}
+
+void Worker::loop() {
+    try {
+        lcm::LCM lcm(lcm_url_);
+        if (!lcm.good()) {
+            throw std::runtime_error("cannot open LCM at '" + lcm_url_ + "'");
+        }
+        storage::Database db(db_path_);
+        Publisher publisher{[&](const geotraj::trajectory_t &t) { lcm.publish(config_.trajectory_channel, &t); },
+                            [&](const geotraj::solution_t &s) { lcm.publish(config_.solution_channel, &s); }};
+        JobRunner runner(db, config_, publisher);
+        while (!stop_) {
+            std::optional<JobOutcome> outcome;
+            try {
+                outcome = runner.run_next();
+            } catch (const std::exception &e) {
+                spdlog::error("worker: job not completed: {}", e.what());
+            }
+            if (outcome) {
+                ++(outcome->ok ? done_ : failed_);
+                continue;
+            }
+            const auto until = std::chrono::steady_clock::now() + config_.poll_interval;
+            while (!stop_ && std::chrono::steady_clock::now() < until) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            }
+        }
+    } catch (const std::exception &e) {
+        spdlog::critical("worker stopped: {}", e.what());
+    }
+}
+
+} // namespace geotraj::worker

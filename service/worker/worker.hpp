@@ -1,0 +1,41 @@
+// The worker thread: with its own database connection and LCM publisher, runs queued jobs
+// one after the other, looking for new ones every poll interval.
+#pragma once
+
+#include "service/worker/worker_config.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+namespace geotraj::worker {
+
+class Worker {
+public:
+    Worker(std::string lcm_url, std::filesystem::path db_path, WorkerConfig config);
+    ~Worker();
+    Worker(const Worker &) = delete;
+    Worker &operator=(const Worker &) = delete;
+
+    void start();
+    // Waits for the job in progress to be stored, then stops. Idempotent.
+    void stop();
+
+    int64_t jobs_done() const { return done_; }
+    int64_t jobs_failed() const { return failed_; }
+
+private:
+    void loop();
+
+    std::string lcm_url_;
+    std::filesystem::path db_path_;
+    WorkerConfig config_;
+    std::atomic<bool> stop_{false};
+    std::atomic<int64_t> done_{0};
+    std::atomic<int64_t> failed_{0};
+    std::thread thread_;
+};
+
+} // namespace geotraj::worker

@@ -1,0 +1,195 @@
+// The worker's job runner on a real SQLite file: a simulated flight processed through the
+// same engine call as `geotraj adjust` (stored trajectory equal to a direct run), trajectory
+// chunks that each fit one datagram and reassemble to the whole trajectory, and failed jobs
+// stored and published with their reason.
+#include "../adjust/scenario.hpp"
+#include "service/worker/job_runner.hpp"
+#include "service/worker/trajectory_chunks.hpp"
+#include "service_test_util.hpp"
+#include "storage/database.hpp"
+#include "storage/job_queue.hpp"
+#include "storage/mission_repo.hpp"
+#include "storage/sample_writer.hpp"
+#include "storage/solution_repo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace geotraj::worker {
+namespace {
+
+using service_test::TempDir;
+
+class WorkerJobs : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+        imu.rate_hz = 100.0;
+        nav::FlightPlan plan = test::survey_plan(240.0, 2);
+        plan.line_length_m = 3000.0;
+        flight_ = new test::Flight(test::simulate_flight(plan, imu, nav::DgpsSimConfig{}));
+    }
+    static void TearDownTestSuite() { delete flight_; }
+
+    // A closed mission holding the flight (optionally without its DGPS) and a queued job.
+    int64_t store_mission(const std::string &name, bool with_dgps, const storage::Settings &settings = {}) {
+        storage::MissionRepo missions(db_);
+        const auto m = missions.create(name, "SIM-" + name, flight_->imu.samples.front().utime, settings);
+        storage::SampleWriter writer(db_);
+        int64_t seq = 0;
+        for (const nav::ImuSample &s : flight_->imu.samples) {
+            writer.add(storage::ImuRow{m.id,
+                                       s.utime,
+                                       seq++,
+                                       s.dt_s,
+                                       {s.dtheta_b[0], s.dtheta_b[1], s.dtheta_b[2]},
+                                       {s.dvel_b[0], s.dvel_b[1], s.dvel_b[2]}});
+        }
+        if (with_dgps) {
+            seq = 0;
+            for (const nav::DgpsFix &f : flight_->dgps.fixes) {
+                storage::DgpsRow r;
+                r.mission_id = m.id;
+                r.utime = f.utime;
+                r.seq = seq++;
+                r.lat_rad = f.pos.lat_rad;
+                r.lon_rad = f.pos.lon_rad;
+                r.h_m = f.pos.h_m;
+                r.std_ned_m = {f.std_ned_m[0], f.std_ned_m[1], f.std_ned_m[2]};
+                r.has_velocity = f.has_velocity;
+                r.vel_ned_mps = {f.vel_n[0], f.vel_n[1], f.vel_n[2]};
+                r.std_vel_ned_mps = {f.std_vel_ned_mps[0], f.std_vel_ned_mps[1], f.std_vel_ned_mps[2]};
+                r.fix_type = f.fix_type;
+                r.num_sats = f.num_sats;
+                writer.add(r);
+            }
+        }
+        writer.flush();
+        missions.close(m.id, flight_->imu.samples.back().utime);
+        storage::JobQueue(db_).enqueue(m.id);
+        return m.id;
+    }
+
+    JobRunner runner() {
+        WorkerConfig config;
+        config.engine = {{"arc_length_s", "60"}, {"sensor_errors", "bias"}};
+        return JobRunner(db_, config,
+                         Publisher{[this](const geotraj::trajectory_t &t) { chunks_.push_back(t); },
+                                   [this](const geotraj::solution_t &s) { solutions_.push_back(s); }});
+    }
+
+    static test::Flight *flight_;
+    TempDir dir_;
+    storage::Database db_{dir_.path() / "geotraj.sqlite"};
+    std::vector<geotraj::trajectory_t> chunks_;
+    std::vector<geotraj::solution_t> solutions_;
+};
+test::Flight *WorkerJobs::flight_ = nullptr;
+
+TEST_F(WorkerJobs, SolvesAClosedMissionStoresItAndPublishesChunksThenTheSolution) {
+    const int64_t mission_id = store_mission("ok", true);
+    JobRunner r = runner();
+    const auto outcome = r.run_next();
+    ASSERT_TRUE(outcome);
+    EXPECT_TRUE(outcome->ok);
+    EXPECT_FALSE(r.run_next()); // nothing else queued
+
+    storage::SolutionRepo solutions(db_);
+    const auto row = solutions.find(outcome->solution_id);
+    ASSERT_TRUE(row);
+    EXPECT_EQ(row->status, storage::SolutionStatus::Ok);
+    EXPECT_EQ(row->imu_samples, static_cast<int64_t>(flight_->imu.samples.size()));
+    const auto epochs = solutions.epochs(outcome->solution_id);
+    EXPECT_EQ(static_cast<int64_t>(epochs.size()), row->trajectory_epochs);
+    EXPECT_FALSE(solutions.residuals(outcome->solution_id).empty());
+    EXPECT_FALSE(solutions.sensor_errors(outcome->solution_id).empty());
+    EXPECT_EQ(storage::MissionRepo(db_).get(mission_id).state, storage::MissionState::Processed);
+    EXPECT_EQ(storage::JobQueue(db_).find(outcome->job_id)->state, storage::JobState::Done);
+
+    // The same engine call on the same data, directly.
+    adjust::AdjustConfig cfg;
+    cfg.arc_length_s = 60.0;
+    cfg.sensor_errors = nav::ImuErrorSet::Bias;
+    const adjust::AdjustResult direct = adjust::run_adjustment(flight_->input(), cfg);
+    ASSERT_EQ(direct.trajectory.size(), epochs.size());
+    double max_diff = 0.0;
+    for (size_t i = 0; i < epochs.size(); ++i) {
+        EXPECT_EQ(epochs[i].utime, direct.trajectory[i].state.utime);
+        max_diff = std::max(max_diff, std::abs(epochs[i].h_m - direct.trajectory[i].state.pos.h_m));
+    }
+    EXPECT_LT(max_diff, 1e-9);
+
+    ASSERT_EQ(solutions_.size(), 1u);
+    const geotraj::solution_t &s = solutions_[0];
+    EXPECT_EQ(s.status, geotraj::solution_t::STATUS_OK);
+    EXPECT_EQ(s.solution_id, outcome->solution_id);
+    EXPECT_EQ(s.trajectory_epochs, static_cast<int64_t>(epochs.size()));
+    EXPECT_EQ(s.chunk_count, static_cast<int32_t>(chunks_.size()));
+    int64_t total = 0;
+    int max_bytes = 0;
+    for (size_t i = 0; i < chunks_.size(); ++i) {
+        EXPECT_EQ(chunks_[i].chunk_index, static_cast<int32_t>(i));
+        EXPECT_EQ(chunks_[i].chunk_count, static_cast<int32_t>(chunks_.size()));
+        const int bytes = datagram_bytes("GEOTRAJ_TRAJECTORY", chunks_[i].getEncodedSize());
+        EXPECT_LT(bytes, 65'000);
+        max_bytes = std::max(max_bytes, bytes);
+        for (int k = 0; k < chunks_[i].n; ++k) {
+            EXPECT_EQ(chunks_[i].utime[static_cast<size_t>(k)], epochs[static_cast<size_t>(total + k)].utime);
+        }
+        total += chunks_[i].n;
+    }
+    EXPECT_EQ(total, static_cast<int64_t>(epochs.size()));
+    std::printf("solved %lld IMU samples, %d DGPS epochs: %lld trajectory epochs, sigma0 %.3f, %d iterations, "
+                "%.2f s; published in %zu chunks (largest datagram %d bytes)\n",
+                static_cast<long long>(s.imu_samples), s.dgps_epochs, static_cast<long long>(s.trajectory_epochs),
+                s.sigma0, s.iterations, s.processing_time_s, chunks_.size(), max_bytes);
+}
+
+TEST_F(WorkerJobs, AMissionWithoutDgpsFailsWithItsReasonStoredAndPublished) {
+    const int64_t mission_id = store_mission("no-dgps", false);
+    const int64_t bad_setting = store_mission("bad-setting", true, {{"arc_length_s", "banana"}});
+    JobRunner r = runner();
+    for (int k = 0; k < 2; ++k) {
+        const auto outcome = r.run_next();
+        ASSERT_TRUE(outcome);
+        EXPECT_FALSE(outcome->ok);
+        const auto job = storage::JobQueue(db_).find(outcome->job_id);
+        EXPECT_EQ(job->state, storage::JobState::Failed);
+        EXPECT_EQ(job->solution_id, outcome->solution_id);
+        const auto row = storage::SolutionRepo(db_).find(outcome->solution_id);
+        ASSERT_TRUE(row);
+        EXPECT_EQ(row->status, storage::SolutionStatus::Failed);
+        EXPECT_EQ(row->message, job->error_message);
+        std::printf("failed job %lld: %s\n", static_cast<long long>(job->id), row->message.c_str());
+    }
+    EXPECT_EQ(storage::MissionRepo(db_).get(mission_id).state, storage::MissionState::Failed);
+    EXPECT_EQ(storage::MissionRepo(db_).get(bad_setting).state, storage::MissionState::Failed);
+    ASSERT_EQ(solutions_.size(), 2u);
+    EXPECT_TRUE(chunks_.empty());
+    EXPECT_EQ(solutions_[0].status, geotraj::solution_t::STATUS_FAILED);
+    EXPECT_EQ(solutions_[0].message, "no DGPS data: the mission has no DGPS fixes");
+    EXPECT_EQ(solutions_[1].status, geotraj::solution_t::STATUS_FAILED);
+    EXPECT_NE(solutions_[1].message.find("arc_length_s"), std::string::npos) << solutions_[1].message;
+    EXPECT_EQ(solutions_[1].chunk_count, 0);
+}
+
+TEST(TrajectoryChunks, EachFitsOneDatagramWithALongChannelName) {
+    const std::string channel(200, 'C');
+    const int n = epochs_per_chunk(std::string(100, 'm'), channel, 65'000);
+    std::vector<storage::TrajectoryEpochRow> epochs(static_cast<size_t>(3 * n + 1));
+    for (size_t i = 0; i < epochs.size(); ++i) {
+        epochs[i].utime = static_cast<int64_t>(i);
+    }
+    const auto chunks = trajectory_chunks(std::string(100, 'm'), 9, epochs, n);
+    ASSERT_EQ(chunks.size(), 4u);
+    EXPECT_EQ(chunks[3].n, 1);
+    EXPECT_LT(datagram_bytes(channel, chunks[0].getEncodedSize()), 65'000);
+    // one epoch more would not fit
+    auto bigger = trajectory_chunks(std::string(100, 'm'), 9, epochs, n + 1);
+    EXPECT_GE(datagram_bytes(channel, bigger[0].getEncodedSize()), 65'000 - 1);
+    EXPECT_THROW(epochs_per_chunk("m", channel, 300), std::invalid_argument);
+}
+
+} // namespace
+} // namespace geotraj::worker
