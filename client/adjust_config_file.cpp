@@ -37,6 +37,16 @@ std::string setting_text(const std::string &path, const YAML::Node &key_node, co
                              (value.IsNull() ? " has no value" : ": expected a value or a list such as [x, y, z]"));
 }
 
+// The geotrajd config (deploy/geotrajd.yaml) has these sections; the settings are in `engine:`.
+bool is_daemon_config(const YAML::Node &root) {
+    for (const char *section : {"engine", "database", "lcm_url", "channels", "recorder", "worker", "log"}) {
+        if (root[section]) {
+            return true;
+        }
+    }
+    return false;
+}
+
 YAML::Node load_yaml(const std::string &path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
@@ -63,12 +73,15 @@ adjust::AdjustConfig load_adjust_config(const std::string &path) {
     if (!root.IsMap()) {
         throw std::runtime_error(where(path, root.Mark()) + ": expected a map of settings (key: value)");
     }
+    adjust::AdjustConfig config;
     const YAML::Node engine = root["engine"];
-    const YAML::Node settings = engine ? engine : root;
+    if (is_daemon_config(root) && !engine) {
+        return config; // a geotrajd config without engine settings: the defaults
+    }
     if (engine && !engine.IsMap()) {
         throw std::runtime_error(where(path, engine.Mark()) + ": the engine section must be a map of settings");
     }
-    adjust::AdjustConfig config;
+    const YAML::Node settings = engine ? engine : root;
     for (const auto &kv : settings) {
         const std::string key = kv.first.Scalar();
         const std::string value = setting_text(path, kv.first, kv.second);

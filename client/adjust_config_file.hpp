@@ -10,7 +10,8 @@
 
 namespace geotraj::client {
 
-// Defaults overridden by the file, then validated. Lists (lever_arm_m: [x, y, z]) become
+// Defaults overridden by the file, then validated. A geotrajd config without an engine
+// section gives the defaults. Lists (lever_arm_m: [x, y, z]) become
 // "x,y,z". Throws std::runtime_error "FILE:LINE: <apply_setting's message>" for unknown keys
 // and bad values, "cannot open FILE: ..." and "FILE: ..." otherwise.
 adjust::AdjustConfig load_adjust_config(const std::string &path);

@@ -56,6 +56,14 @@ TEST(AdjustConfigFile, EngineSectionOfTheDaemonFile) {
     EXPECT_EQ(c.arc_length_s, adjust::AdjustConfig{}.arc_length_s); // untouched keys keep their defaults
 }
 
+TEST(AdjustConfigFile, DaemonFileWithoutEngineSectionGivesDefaults) {
+    const test::TempDir dir;
+    const std::string path = dir.write("geotrajd.yaml", "database: /tmp/x.sqlite\nworker:\n  enabled: false\n");
+    const adjust::AdjustConfig c = client::load_adjust_config(path);
+    EXPECT_EQ(c.sensor_errors, adjust::AdjustConfig{}.sensor_errors);
+    EXPECT_EQ(c.arc_length_s, adjust::AdjustConfig{}.arc_length_s);
+}
+
 TEST(AdjustConfigFile, UnknownKeyNamesTheKeyAndTheFile) {
     const test::TempDir dir;
     const std::string path = dir.write("c.yaml", "sensor_errors: bias\narc_lenght_s: 60\n");
