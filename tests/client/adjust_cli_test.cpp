@@ -64,15 +64,20 @@ ProcessRun run_geotraj(const test::TempDir &dir, const std::string &args) {
 class AdjustCli : public ::testing::Test {
 protected:
     // The flight unpacked once for all tests.
+    // (A failure in SetUpTestSuite would make ctest report the tests as skipped, so it is
+    // recorded here and every test fails on it in SetUp.)
     static void SetUpTestSuite() {
         dir_ = new test::TempDir;
         for (const char *name : {"imu-errors", "gnss", "truth"}) {
             const std::string cmd =
                 "gzip -dc '" + kData + name + ".txt.gz' >'" + dir_->file(std::string(name) + ".txt") + "'";
-            ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+            if (std::system(cmd.c_str()) != 0) {
+                setup_error_ = "cannot unpack the reference data: " + cmd;
+            }
         }
         dir_->write("config.yaml", "arw_deg_per_sqrt_h: 0.003\nvrw_mps_per_sqrt_h: 0.02\nsensor_errors: bias\n");
     }
+    void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
     static void TearDownTestSuite() {
         delete dir_;
         dir_ = nullptr;
@@ -82,9 +87,11 @@ protected:
 
 private:
     static test::TempDir *dir_;
+    static std::string setup_error_;
 };
 
 test::TempDir *AdjustCli::dir_ = nullptr;
+std::string AdjustCli::setup_error_;
 
 // Position RMS (3D, m) of the CSV rows against the truth at the same times, computed here from
 // the printed CSV as a check of the client's own comparison.

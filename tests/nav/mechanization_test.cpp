@@ -178,22 +178,32 @@ std::vector<DriftPoint> free_inertial(const GnssInsSim &d, Scheme scheme, const 
 
 class GnssInsSimFlight : public ::testing::Test {
 protected:
+    // A failure in SetUpTestSuite would make ctest report the tests as skipped: missing data
+    // is recorded here and fails every test in SetUp.
     static void SetUpTestSuite() {
-        data_ = new GnssInsSim;
-        const std::string dir = geotraj::test::shared_data("gnss-ins-sim/dev-southern-ew/");
-        data_->truth = geotraj::test::read_numeric_table(dir + "truth.txt.gz");
-        data_->imu = geotraj::test::read_numeric_table(dir + "imu-perfect.txt.gz");
-        errors_ = new std::vector<std::vector<double>>(geotraj::test::read_numeric_table(dir + "imu-errors.txt.gz"));
+        try {
+            const std::string dir = geotraj::test::shared_data("gnss-ins-sim/dev-southern-ew/");
+            data_ = new GnssInsSim;
+            data_->truth = geotraj::test::read_numeric_table(dir + "truth.txt.gz");
+            data_->imu = geotraj::test::read_numeric_table(dir + "imu-perfect.txt.gz");
+            errors_ =
+                new std::vector<std::vector<double>>(geotraj::test::read_numeric_table(dir + "imu-errors.txt.gz"));
+        } catch (const std::exception &e) {
+            setup_error_ = e.what();
+        }
     }
     static void TearDownTestSuite() {
         delete data_;
         delete errors_;
     }
+    void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
     static GnssInsSim *data_;
     static std::vector<std::vector<double>> *errors_;
+    static std::string setup_error_;
 };
 GnssInsSim *GnssInsSimFlight::data_ = nullptr;
 std::vector<std::vector<double>> *GnssInsSimFlight::errors_ = nullptr;
+std::string GnssInsSimFlight::setup_error_;
 
 TEST_F(GnssInsSimFlight, PerfectImuDriftWithinBounds) {
     ASSERT_EQ(data_->imu.size(), 50800u);
