@@ -80,8 +80,13 @@ nav::NavState apply_state_correction(const nav::NavState &x, const Vector9d &dx)
 Eigen::Vector3d position_difference_ned(const nav::Geodetic &a, const nav::Geodetic &b) {
     const nav::Radii r = nav::radii(b.lat_rad);
     // longitude difference wrapped, so that points either side of the antimeridian are close
-    return {(a.lat_rad - b.lat_rad) * (r.M_m + b.h_m),
-            nav::wrap_pi(a.lon_rad - b.lon_rad) * (r.N_m + b.h_m) * std::cos(b.lat_rad), -(a.h_m - b.h_m)};
+    double dlon = a.lon_rad - b.lon_rad;
+    if (dlon > M_PI) {
+        dlon -= 2.0 * M_PI;
+    } else if (dlon < -M_PI) {
+        dlon += 2.0 * M_PI;
+    }
+    return {(a.lat_rad - b.lat_rad) * (r.M_m + b.h_m), dlon * (r.N_m + b.h_m) * std::cos(b.lat_rad), -(a.h_m - b.h_m)};
 }
 
 Vector9d state_difference(const nav::NavState &a, const nav::NavState &b) {
