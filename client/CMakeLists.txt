@@ -21,6 +21,7 @@ geotraj_target_settings(geotraj_client_io)
 add_executable(geotraj
     main.cpp
     cmd_adjust.cpp
+    cmd_simulate.cpp
 )
-target_link_libraries(geotraj PRIVATE geotraj_client_io CLI11::CLI11)
+target_link_libraries(geotraj PRIVATE geotraj_client_io geotraj_lcmtypes CLI11::CLI11)
 geotraj_target_settings(geotraj)
