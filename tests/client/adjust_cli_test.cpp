@@ -2,7 +2,7 @@
 // against its truth, the text summary, and the exit codes and messages of failures.
 #include "client/truth_nav.hpp"
 #include "service/nav/earth.hpp"
-#include "tests/client/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

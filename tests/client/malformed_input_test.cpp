@@ -3,7 +3,7 @@
 #include "client/gnss_text.hpp"
 #include "client/imu_text.hpp"
 #include "client/truth_nav.hpp"
-#include "tests/client/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 

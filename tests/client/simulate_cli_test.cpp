@@ -2,7 +2,7 @@
 // CLOSE, decodable and equal to the KF-GINS files written beside it; `geotraj adjust` on those
 // files recovers the simulated flight (one with a turn: on a straight line alone heading is
 // not observable, which the engine reports as an error).
-#include "tests/client/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <geotraj/dgps_t.hpp>
 #include <geotraj/imu_t.hpp>

@@ -4,7 +4,7 @@
 #include "client/truth_nav.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"
-#include "tests/client/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 #include "client/trajectory_csv.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"
-#include "tests/client/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,6 +2,8 @@
 // publisher and waiting for a condition. The tests run in their own network namespace.
 #pragma once
 
+#include "tests/support/temp_dir.hpp"
+
 #include <geotraj/dgps_t.hpp>
 #include <geotraj/imu_t.hpp>
 #include <geotraj/mission_t.hpp>
@@ -22,26 +24,7 @@ namespace geotraj::service_test {
 
 inline const std::string kLcmUrl = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
 
-class TempDir {
-public:
-    TempDir() {
-        std::string tmpl = (std::filesystem::temp_directory_path() / "geotraj_service_XXXXXX").string();
-        if (mkdtemp(tmpl.data()) == nullptr) {
-            throw std::runtime_error("mkdtemp failed for " + tmpl);
-        }
-        path_ = tmpl;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    TempDir(const TempDir &) = delete;
-    TempDir &operator=(const TempDir &) = delete;
-    const std::filesystem::path &path() const { return path_; }
-
-private:
-    std::filesystem::path path_;
-};
+using TempDir = geotraj::test::TempDir;
 
 inline constexpr int64_t kT0 = 1'400'000'000'000'000; // µs, GPS time scale
 inline constexpr int64_t kImuPeriodUs = 5'000;        // 200 Hz

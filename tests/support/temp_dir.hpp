@@ -13,7 +13,7 @@ namespace geotraj::test {
 class TempDir {
 public:
     TempDir() {
-        std::string templ = (std::filesystem::temp_directory_path() / "geotraj-client-XXXXXX").string();
+        std::string templ = (std::filesystem::temp_directory_path() / "geotraj-test-XXXXXX").string();
         if (mkdtemp(templ.data()) == nullptr) {
             throw std::runtime_error("cannot create a temp dir from " + templ);
         }
@@ -25,6 +25,8 @@ public:
     }
     TempDir(const TempDir &) = delete;
     TempDir &operator=(const TempDir &) = delete;
+
+    const std::filesystem::path &path() const { return path_; }
 
     // The path of a file in the directory.
     std::string file(const std::string &name) const { return (path_ / name).string(); }
