@@ -16,9 +16,11 @@ if("$ENV{CI}" STREQUAL "true")
     list(APPEND GEOTRAJ_WARNINGS -Werror)
 endif()
 
-# Every project target calls this; third-party headers are included as SYSTEM.
+# Every project target calls this; third-party headers are included as SYSTEM. Nothing is
+# compiled before the layer check (below) has passed.
 function(geotraj_target_settings target)
     target_compile_options(${target} PRIVATE ${GEOTRAJ_WARNINGS})
+    add_dependencies(${target} geotraj_layer_check)
 endfunction()
 
 # ---- dependencies (Debian packages, see deploy/install-deps.sh) ---------------
@@ -51,10 +53,51 @@ find_program(LCM_LOGGER lcm-logger REQUIRED)
 find_program(LCM_LOGPLAYER lcm-logplayer REQUIRED)
 
 # ---- layers (see ../shared/DESIGN.md, "Layout") -------------------------------
+# Includes across layers are checked on every build: a folder that includes a header of a
+# folder it may not use fails the build (cmake/check_layers.cmake holds the rules).
+file(GLOB_RECURSE GEOTRAJ_PRODUCT_SOURCES CONFIGURE_DEPENDS
+    lcmtypes/*.hpp storage/*.hpp storage/*.cpp service/*.hpp service/*.cpp client/*.hpp client/*.cpp)
+set(GEOTRAJ_LAYER_STAMP ${PROJECT_BINARY_DIR}/layer_check.stamp)
+add_custom_command(
+    OUTPUT ${GEOTRAJ_LAYER_STAMP}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DSTAMP=${GEOTRAJ_LAYER_STAMP}
+            -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+    DEPENDS ${GEOTRAJ_PRODUCT_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+    COMMENT "Checking includes across layers"
+    VERBATIM)
+add_custom_target(geotraj_layer_check ALL DEPENDS ${GEOTRAJ_LAYER_STAMP})
+
 add_subdirectory(lcmtypes)
 add_subdirectory(storage)
 add_subdirectory(service)
 add_subdirectory(client)
+
+# The engine and the service never link the simulator (DESIGN.md: nav <- sim, used by the
+# client and the tests only): checked over every target they link, directly or not.
+function(geotraj_linked_targets target out)
+    set(seen ${${out}})
+    if(target IN_LIST seen OR NOT TARGET ${target})
+        return()
+    endif()
+    list(APPEND seen ${target})
+    get_target_property(libs ${target} LINK_LIBRARIES)
+    get_target_property(ilibs ${target} INTERFACE_LINK_LIBRARIES)
+    foreach(lib IN LISTS libs ilibs)
+        string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
+        if(lib AND NOT lib MATCHES "-NOTFOUND$")
+            geotraj_linked_targets(${lib} seen)
+        endif()
+    endforeach()
+    set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+foreach(target geotraj_nav geotraj_adjust geotraj_storage geotraj_recorder geotraj_worker geotraj_daemon_config
+               geotrajd)
+    set(linked "")
+    geotraj_linked_targets(${target} linked)
+    if(geotraj_sim IN_LIST linked)
+        message(FATAL_ERROR "${target} links geotraj_sim: the engine and the service must not use the simulator")
+    endif()
+endforeach()
 
 # ---- tests --------------------------------------------------------------------
 include(CTest)

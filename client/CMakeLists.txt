@@ -1,70 +1,18 @@
-# The geotraj command-line client: file readers and writers (geotraj_client_io), and the
-# `geotraj` executable with one file per subcommand (command_list.hpp).
-add_library(geotraj_client_io
-    adjust_config_file.cpp
-    adjust_report.cpp
-    body_motion.cpp
-    database_access.cpp
-    display_units.cpp
-    epoch_selection.cpp
-    event_times.cpp
-    events_csv.cpp
-    exterior_orientation.cpp
-    gnss_text.cpp
-    gps_time_text.cpp
-    html_escape.cpp
-    html_report.cpp
-    imu_text.cpp
-    numeric_text.cpp
-    output_file.cpp
-    pose_json.cpp
-    progress.cpp
-    report_data.cpp
-    sbet.cpp
-    series_thinning.cpp
-    service_link.cpp
-    std_statistics.cpp
-    stored_trajectory.cpp
-    svg_plot.cpp
-    time_arg.cpp
-    track_files.cpp
-    trajectory_csv.cpp
-    trajectory_interpolation.cpp
-    trajectory_reader.cpp
-    trajectory_records.cpp
-    truth_comparison.cpp
-    truth_nav.cpp
-)
-target_include_directories(geotraj_client_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(geotraj_client_io
-    PUBLIC geotraj_adjust geotraj_nav geotraj_storage geotraj_lcmtypes geotraj_daemon_config CLI11::CLI11 nlohmann_json::nlohmann_json
-    PRIVATE yaml-cpp
-)
-geotraj_target_settings(geotraj_client_io)
-
-# Flights as LCM log files (LCM's event-log API), for simulate and import.
-add_library(geotraj_client_lcm
-    flight_log.cpp
-    lcm_log_writer.cpp
-)
-target_include_directories(geotraj_client_lcm PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(geotraj_client_lcm PUBLIC geotraj_client_io geotraj_nav geotraj_lcmtypes)
-geotraj_target_settings(geotraj_client_lcm)
-
-add_executable(geotraj
-    main.cpp
-    cmd_adjust.cpp
-    cmd_events.cpp
-    cmd_export.cpp
-    cmd_import.cpp
-    cmd_missions.cpp
-    cmd_pose.cpp
-    cmd_report.cpp
-    cmd_show.cpp
-    cmd_simulate.cpp
-    cmd_process.cpp
-    cmd_status.cpp
-    cmd_compare.cpp
-)
-target_link_libraries(geotraj PRIVATE geotraj_client_io geotraj_client_lcm geotraj_lcmtypes CLI11::CLI11)
-geotraj_target_settings(geotraj)
+# The geotraj command-line client, one folder a role and one library target a folder. A folder
+# may use only the folders below it (checked on every build by cmake/check_layers.cmake):
+#
+#   cli/         command-line plumbing every command shares: the database and the service link,
+#                time arguments, settings files, output files, the progress bar
+#   trajectory/  stored trajectories: reading, interpolation, body motion, exterior
+#                orientation, epoch selection, comparison with a truth          (uses cli)
+#   formats/     files read and written: KF-GINS text, truth .nav, CSV, SBET/smrmsg,
+#                GeoJSON/KML, event files, LCM logs                             (uses trajectory, cli)
+#   report/      what a user reads about a solution: the adjustment summary, the HTML/SVG
+#                report, display units                                          (uses formats, trajectory, cli)
+#   commands/    one cmd_NAME.cpp per subcommand, the command list, main: the `geotraj`
+#                executable                                                     (uses all of the above, service/sim)
+add_subdirectory(cli)
+add_subdirectory(trajectory)
+add_subdirectory(formats)
+add_subdirectory(report)
+add_subdirectory(commands)

@@ -1,5 +1,7 @@
-# The service layers: nav <- adjust <- worker <- geotrajd; recorder uses storage.
+# The service layers: nav <- adjust <- worker <- geotrajd; recorder uses storage; nav <- sim
+# (the simulator, for the client and the tests, never for adjust).
 add_subdirectory(nav)
+add_subdirectory(sim)
 add_subdirectory(adjust)
 add_subdirectory(recorder)
 add_subdirectory(worker)

@@ -2,8 +2,9 @@
 //
 // add() buffers a row in memory; flush() commits everything buffered in ONE transaction
 // (one fsync-free WAL commit, synchronous=NORMAL), and add() flushes by itself when the
-// buffer reaches SampleWriterOptions::batch_rows. The writer thread calls flush() at least
-// every 200 ms; what is committed survives a crash or kill -9, what is only buffered does not.
+// buffer reaches SampleWriterOptions::batch_rows. The recorder's writer thread calls flush()
+// at its configured flush interval; what is committed survives a crash or kill -9, what is
+// only buffered does not.
 //
 // A row whose (mission_id, utime) is already stored (a sample re-sent after a restart) is
 // ignored and counted as such; the stored row is kept even if the values differ.

@@ -26,9 +26,15 @@ geotraj_test(lcmtypes_test lcmtypes/roundtrip_test.cpp)
 target_link_libraries(lcmtypes_test PRIVATE geotraj_lcmtypes)
 
 add_subdirectory(nav)
+add_subdirectory(sim)
 add_subdirectory(storage)
 add_subdirectory(bench)
 add_subdirectory(adjust)
 add_subdirectory(support)
 add_subdirectory(client)
 add_subdirectory(service)
+
+# The layer check itself: wrong includes fail it, allowed ones pass (cmake/check_layers.cmake).
+add_test(NAME layer_check_test
+         COMMAND ${CMAKE_COMMAND} -DCHECK=${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layer_check -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/layer_check_test.cmake)

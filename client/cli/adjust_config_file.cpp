@@ -1,4 +1,4 @@
-#include "client/adjust_config_file.hpp"
+#include "client/cli/adjust_config_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,5 +1,5 @@
 // Opening geotrajd's database read-only and choosing the mission and solution of a command.
-#include "client/database_access.hpp"
+#include "client/cli/database_access.hpp"
 
 #include "service/daemon_config.hpp"
 #include "storage/mission_repo.hpp"

@@ -1,6 +1,6 @@
-#include "client/gps_time_text.hpp"
+#include "client/cli/gps_time_text.hpp"
 
-#include "client/time_arg.hpp"
+#include "client/cli/time_arg.hpp"
 #include "service/nav/time.hpp"
 
 #include <cinttypes>

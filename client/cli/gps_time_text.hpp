@@ -16,7 +16,7 @@ struct GpsWeekSow {
 GpsWeekSow gps_week_sow(int64_t utime);
 
 // Whether a time argument is written as GPS seconds of week (a plain number) rather than as
-// an ISO 8601 date (the rule of parse_time_arg, client/time_arg.hpp).
+// an ISO 8601 date (the rule of parse_time_arg, client/cli/time_arg.hpp).
 bool is_gps_sow_text(std::string_view text);
 
 // "2400 345600.500" (week, seconds of week with `decimals` decimals, 0 to 6).

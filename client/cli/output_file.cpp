@@ -1,4 +1,4 @@
-#include "client/output_file.hpp"
+#include "client/cli/output_file.hpp"
 
 #include <cerrno>
 #include <cstring>

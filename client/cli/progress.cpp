@@ -1,4 +1,4 @@
-#include "client/progress.hpp"
+#include "client/cli/progress.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // The client's LCM side: endpoint from geotrajd's config, connection, message pump.
-#include "client/service_link.hpp"
+#include "client/cli/service_link.hpp"
 
 #include "service/daemon_config.hpp"
 

@@ -2,7 +2,7 @@
 // geotrajd's own config, to watch its heartbeat and to ask it to (re)process a mission.
 #pragma once
 
-#include "client/database_access.hpp"
+#include "client/cli/database_access.hpp"
 
 #include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>

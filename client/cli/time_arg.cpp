@@ -1,6 +1,6 @@
 // GPS time <-> UTC. GPS time runs without leap seconds from 1980-01-06 00:00:00 UTC; UTC has
 // had 18 leap seconds inserted since then (IERS Bulletin C; IS-GPS-200 §20.3.3.5.2.4).
-#include "client/time_arg.hpp"
+#include "client/cli/time_arg.hpp"
 
 #include "service/nav/time.hpp"
 

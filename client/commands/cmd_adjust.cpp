@@ -1,13 +1,13 @@
 // `geotraj adjust`: the least-squares GPS/INS integration of KF-GINS text files, with an
 // optional CSV of the trajectory and a comparison against a truth trajectory.
-#include "client/adjust_config_file.hpp"
-#include "client/adjust_report.hpp"
-#include "client/command.hpp"
-#include "client/gnss_text.hpp"
-#include "client/imu_text.hpp"
-#include "client/trajectory_csv.hpp"
-#include "client/truth_comparison.hpp"
-#include "client/truth_nav.hpp"
+#include "client/cli/adjust_config_file.hpp"
+#include "client/commands/command.hpp"
+#include "client/formats/gnss_text.hpp"
+#include "client/formats/imu_text.hpp"
+#include "client/formats/trajectory_csv.hpp"
+#include "client/formats/truth_nav.hpp"
+#include "client/report/adjust_report.hpp"
+#include "client/trajectory/truth_comparison.hpp"
 #include "service/adjust/adjustment.hpp"
 
 #include <iostream>

@@ -2,12 +2,12 @@
 // stored solution against a truth trajectory (e.g. the simulator's, from `geotraj simulate
 // --truth`): RMS and maximum errors of position, velocity and attitude, the same figures
 // `geotraj adjust --truth` prints.
-#include "client/adjust_report.hpp"
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/stored_trajectory.hpp"
-#include "client/truth_comparison.hpp"
-#include "client/truth_nav.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/commands/command.hpp"
+#include "client/formats/truth_nav.hpp"
+#include "client/report/adjust_report.hpp"
+#include "client/trajectory/stored_trajectory.hpp"
+#include "client/trajectory/truth_comparison.hpp"
 #include "service/nav/time.hpp"
 #include "storage/solution_repo.hpp"
 

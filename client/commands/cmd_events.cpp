@@ -1,15 +1,15 @@
 // `geotraj events MISSION --times FILE`: the exterior orientation of a camera or scanner at
-// each event time of the file (client/event_times.hpp): the sensor's position with the lever
+// each event time of the file (client/formats/event_times.hpp): the sensor's position with the lever
 // arm applied and its omega/phi/kappa and roll/pitch/yaw with the boresight applied
-// (client/exterior_orientation.hpp), as CSV (client/events_csv.hpp) on stdout or into --out.
+// (client/trajectory/exterior_orientation.hpp), as CSV (client/formats/events_csv.hpp) on stdout or into --out.
 // An event outside the solution fails the command naming its line.
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/event_times.hpp"
-#include "client/events_csv.hpp"
-#include "client/exterior_orientation.hpp"
-#include "client/output_file.hpp"
-#include "client/trajectory_reader.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/cli/output_file.hpp"
+#include "client/commands/command.hpp"
+#include "client/formats/event_times.hpp"
+#include "client/formats/events_csv.hpp"
+#include "client/trajectory/exterior_orientation.hpp"
+#include "client/trajectory/trajectory_reader.hpp"
 
 #include <cerrno>
 #include <cmath>

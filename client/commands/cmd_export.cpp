@@ -10,17 +10,17 @@
 // multiples of 1/HZ (epoch_selection.hpp). The trajectory is streamed from the database
 // (SolutionRepo::epochs_cursor) with one epoch of look-ahead; only the map formats keep
 // points, at most 2 * --max-points of them.
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/epoch_selection.hpp"
-#include "client/output_file.hpp"
-#include "client/progress.hpp"
-#include "client/sbet.hpp"
-#include "client/stored_trajectory.hpp"
-#include "client/time_arg.hpp"
-#include "client/track_files.hpp"
-#include "client/trajectory_csv.hpp"
-#include "client/trajectory_records.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/cli/output_file.hpp"
+#include "client/cli/progress.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/commands/command.hpp"
+#include "client/formats/sbet.hpp"
+#include "client/formats/track_files.hpp"
+#include "client/formats/trajectory_csv.hpp"
+#include "client/formats/trajectory_records.hpp"
+#include "client/trajectory/epoch_selection.hpp"
+#include "client/trajectory/stored_trajectory.hpp"
 #include "service/nav/time.hpp"
 #include "storage/solution_repo.hpp"
 

@@ -1,10 +1,10 @@
 // `geotraj import kfgins`: a flight in the KF-GINS text formats (IMU increments and GNSS
 // positions) as an LCM log file that lcm-logplayer replays into geotrajd: mission OPEN, IMU
 // and DGPS messages in time order, CLOSE; the same messages `geotraj simulate` writes.
-#include "client/command.hpp"
-#include "client/flight_log.hpp"
-#include "client/gnss_text.hpp"
-#include "client/imu_text.hpp"
+#include "client/commands/command.hpp"
+#include "client/formats/flight_log.hpp"
+#include "client/formats/gnss_text.hpp"
+#include "client/formats/imu_text.hpp"
 #include "service/nav/time.hpp"
 
 #include <cstdio>

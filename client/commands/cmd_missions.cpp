@@ -9,10 +9,10 @@
 //   end_utc, opened_utime, closed_utime (or null), latest_solution (id of the newest solution
 //   of any status, or null), latest_solution_status ("ok", "failed" or null),
 //   latest_ok_solution (id or null).
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/gps_time_text.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/cli/gps_time_text.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/commands/command.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"
 

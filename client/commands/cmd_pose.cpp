@@ -1,12 +1,12 @@
 // `geotraj pose MISSION --at T`: position, velocity and attitude of the IMU centre with their
-// std at any time T of a stored solution (client/trajectory_interpolation.hpp), T in GPS
+// std at any time T of a stored solution (client/trajectory/trajectory_interpolation.hpp), T in GPS
 // seconds of week (with --gps-week) or UTC ISO 8601. Reads only the epochs around T.
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/gps_time_text.hpp"
-#include "client/pose_json.hpp"
-#include "client/time_arg.hpp"
-#include "client/trajectory_reader.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/cli/gps_time_text.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/commands/command.hpp"
+#include "client/formats/pose_json.hpp"
+#include "client/trajectory/trajectory_reader.hpp"
 
 #include <iostream>
 #include <memory>

@@ -2,12 +2,12 @@
 // (re)process a closed mission (mission_t REPROCESS with the overrides as settings). geotrajd
 // queues a new job and keeps every earlier solution. The command confirms the job in the
 // database; with --wait it blocks until the job's solution is published and prints it.
-#include "client/adjust_config_file.hpp"
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/progress.hpp"
-#include "client/service_link.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/adjust_config_file.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/cli/progress.hpp"
+#include "client/cli/service_link.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/commands/command.hpp"
 #include "service/adjust/adjust_config.hpp"
 #include "storage/clock.hpp"
 #include "storage/job_queue.hpp"

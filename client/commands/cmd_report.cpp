@@ -1,10 +1,10 @@
 // `geotraj report MISSION [--solution ID] --out report.html`: one self-contained HTML file
 // with the solution summary and plots of the trajectory, its accuracy, the DGPS residuals
 // and the sensor errors (html_report.hpp), viewable without network access.
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/html_report.hpp"
-#include "client/report_data.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/commands/command.hpp"
+#include "client/report/html_report.hpp"
+#include "client/report/report_data.hpp"
 #include "storage/mission_repo.hpp"
 
 #include <cerrno>

@@ -1,15 +1,15 @@
 // `geotraj show MISSION [--solution ID]`: the summary of a solution — iterations,
 // convergence, sigma0 and the global test, DGPS residual RMS and the rejected epochs, the
-// estimated sensor errors with std in display units (client/display_units.hpp), the lever
-// arm, accuracy figures (statistics of the trajectory's std, client/std_statistics.hpp) and
+// estimated sensor errors with std in display units (client/report/display_units.hpp), the lever
+// arm, accuracy figures (statistics of the trajectory's std, client/report/std_statistics.hpp) and
 // the processing time — then every solution of the mission. Without --solution it shows the
 // newest good solution, or, when every solution failed, the latest with its reason.
-#include "client/command.hpp"
-#include "client/database_access.hpp"
-#include "client/display_units.hpp"
-#include "client/gps_time_text.hpp"
-#include "client/std_statistics.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/database_access.hpp"
+#include "client/cli/gps_time_text.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/commands/command.hpp"
+#include "client/report/display_units.hpp"
+#include "client/report/std_statistics.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"
 

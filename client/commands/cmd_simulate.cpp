@@ -2,12 +2,12 @@
 // log file (mission OPEN, IMU and DGPS messages in time order, CLOSE) that lcm-logplayer
 // replays into geotrajd, plus the truth in the KF-GINS .nav format and, with --kfgins, the
 // IMU and GNSS text files that `geotraj adjust` reads.
-#include "client/command.hpp"
-#include "client/flight_log.hpp"
+#include "client/commands/command.hpp"
+#include "client/formats/flight_log.hpp"
 #include "service/nav/attitude.hpp"
-#include "service/nav/dgps_simulator.hpp"
-#include "service/nav/imu_simulator.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/dgps_simulator.hpp"
+#include "service/sim/imu_simulator.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -66,18 +66,18 @@ int run_simulate(const SimulateOptions &o0) {
     if (!o.lever_arm_m.empty() && o.lever_arm_m.size() != 3) {
         throw std::invalid_argument("--lever-arm needs three numbers x,y,z (m, body FRD)");
     }
-    nav::FlightPlan plan;
+    sim::FlightPlan plan;
     plan.lines = o.lines;
     plan.duration_s = o.duration_s;
     // lines long enough that `lines` of them with their ~70 s turns fill the duration
     plan.line_length_m = std::max(2000.0, (o.duration_s - 70.0 * (o.lines - 1)) / o.lines * plan.speed_mps);
-    const nav::ReferenceTrajectory traj(plan);
+    const sim::ReferenceTrajectory traj(plan);
 
-    nav::ImuSimConfig imu_cfg = nav::imu_preset(o.preset);
+    sim::ImuSimConfig imu_cfg = sim::imu_preset(o.preset);
     imu_cfg.rate_hz = o.imu_rate_hz;
     imu_cfg.seed = o.seed;
-    const nav::ImuSimResult imu = nav::simulate_imu(traj, imu_cfg);
-    nav::DgpsSimConfig dgps_cfg;
+    const sim::ImuSimResult imu = sim::simulate_imu(traj, imu_cfg);
+    sim::DgpsSimConfig dgps_cfg;
     dgps_cfg.rate_hz = o.dgps_rate_hz;
     dgps_cfg.imu_rate_hz = o.imu_rate_hz;
     dgps_cfg.t0_utime = imu_cfg.t0_utime;
@@ -85,7 +85,7 @@ int run_simulate(const SimulateOptions &o0) {
     if (!o.lever_arm_m.empty()) {
         dgps_cfg.lever_arm_b_m = {o.lever_arm_m[0], o.lever_arm_m[1], o.lever_arm_m[2]};
     }
-    const nav::DgpsSimResult dgps = nav::simulate_dgps(traj, dgps_cfg);
+    const sim::DgpsSimResult dgps = sim::simulate_dgps(traj, dgps_cfg);
 
     // The LCM log: OPEN, samples in time order (a fix before the IMU sample of the same time), CLOSE.
     FlightLogHeader header{o.mission, o.source, {}};
@@ -103,7 +103,7 @@ int run_simulate(const SimulateOptions &o0) {
         TextFile out(path);
         for (std::size_t k = 0; k <= imu.samples.size(); ++k) {
             const int64_t u = k == 0 ? t0 : imu.samples[k - 1].utime;
-            const nav::NavState x = nav::truth_state(traj, static_cast<double>(u - t0) * 1e-6, t0);
+            const nav::NavState x = sim::truth_state(traj, static_cast<double>(u - t0) * 1e-6, t0);
             const nav::Euler e = nav::quat_to_euler(x.q_bn);
             std::fprintf(out.f, "%lld %.6f %.11f %.11f %.6f %.9f %.9f %.9f %.9f %.9f %.9f\n",
                          static_cast<long long>(gps_week_of(u)), gps_sow_of(u), x.pos.lat_rad * kRadToDeg,
@@ -147,7 +147,7 @@ Command add_simulate_command(CLI::App &app) {
     auto o = std::make_shared<SimulateOptions>();
     CLI::App *sub = app.add_subcommand("simulate", "Simulate a survey flight into an LCM log file (and truth)");
     sub->add_option("--preset", o->preset, "IMU errors: navigation, tactical-mems, bias-only or perfect")
-        ->check(CLI::IsMember(nav::imu_preset_names()));
+        ->check(CLI::IsMember(sim::imu_preset_names()));
     sub->add_option("--duration", o->duration_s, "Flight duration, s")->check(CLI::Range(60.0, 36000.0));
     sub->add_option("--lines", o->lines, "Survey lines (joined by 180 deg turns)")->check(CLI::Range(1, 100));
     sub->add_option("--seed", o->seed, "Seed of every random draw");

@@ -1,9 +1,9 @@
 // `geotraj status [--watch] [--json]`: geotrajd's heartbeat (status_t): open missions,
 // message counters, the writer's queue and the jobs. Without --watch it prints the next
 // heartbeat and exits; with --watch it prints every one until interrupted.
-#include "client/command.hpp"
-#include "client/service_link.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/service_link.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/commands/command.hpp"
 
 #include <geotraj/status_t.hpp>
 

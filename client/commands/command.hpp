@@ -1,4 +1,4 @@
-// One subcommand of the `geotraj` client. Each lives in its own client/cmd_NAME.cpp, which
+// One subcommand of the `geotraj` client. Each lives in its own client/commands/cmd_NAME.cpp, which
 // defines `Command add_NAME_command(CLI::App &app)`, and has one line in command_list.hpp.
 #pragma once
 

@@ -1,5 +1,5 @@
-// Every subcommand of `geotraj`, one X(name) each: adding a command is client/cmd_NAME.cpp
-// plus one entry here (and the file in client/CMakeLists.txt). The order is that of `geotraj --help`.
+// Every subcommand of `geotraj`, one X(name) each: adding a command is client/commands/cmd_NAME.cpp
+// plus one entry here (and the file in client/commands/CMakeLists.txt). The order is that of `geotraj --help`.
 #pragma once
 
 // clang-format off

@@ -1,7 +1,7 @@
 // geotraj: the command-line client. Exit code 0 on success, 1 when a command fails (one
 // sentence on stderr), 2 for command-line usage errors.
-#include "client/command.hpp"
-#include "client/command_list.hpp"
+#include "client/commands/command.hpp"
+#include "client/commands/command_list.hpp"
 
 #include <CLI/CLI.hpp>
 

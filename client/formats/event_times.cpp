@@ -1,7 +1,7 @@
-#include "client/event_times.hpp"
+#include "client/formats/event_times.hpp"
 
-#include "client/gps_time_text.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/gps_time_text.hpp"
+#include "client/cli/time_arg.hpp"
 
 #include <cerrno>
 #include <cstdio>

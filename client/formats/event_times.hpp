@@ -3,7 +3,7 @@
 //
 // Format: UTF-8/ASCII text, one time per line, in file order (need not be sorted):
 //   - GPS seconds of week, e.g. `345612.250` (needs --gps-week), or
-//   - UTC in ISO 8601, e.g. `2026-01-05T12:34:56.250Z` (see client/time_arg.hpp);
+//   - UTC in ISO 8601, e.g. `2026-01-05T12:34:56.250Z` (see client/cli/time_arg.hpp);
 //   - `#` starts a comment to the end of the line; blank lines and leading or trailing
 //     spaces and tabs are ignored. Windows line ends (CR LF) are accepted.
 // Example:

@@ -1,7 +1,7 @@
-#include "client/events_csv.hpp"
+#include "client/formats/events_csv.hpp"
 
-#include "client/gps_time_text.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/gps_time_text.hpp"
+#include "client/cli/time_arg.hpp"
 
 #include <cinttypes>
 #include <cmath>

@@ -8,16 +8,16 @@
 //   utc              the same in UTC, ISO 8601, milliseconds
 //   lat_deg, lon_deg, height_m  the sensor's projection centre, WGS84 (ellipsoidal height)
 //   omega_deg, phi_deg, kappa_deg  image frame -> local ENU at the sensor, R = R_x(omega)
-//                    R_y(phi) R_z(kappa) (client/exterior_orientation.hpp)
+//                    R_y(phi) R_z(kappa) (client/trajectory/exterior_orientation.hpp)
 //   roll_deg, pitch_deg, yaw_deg  the sensor mount frame in local NED (ZYX), yaw (-180, 180]
 //   std_n_m, std_e_m, std_d_m, std_roll_deg, std_pitch_deg, std_yaw_deg  the standard
 //                    deviations of the IMU centre's position and attitude interpolated at
 //                    the event (the lever arm and boresight are taken as exact)
 #pragma once
 
-#include "client/event_times.hpp"
-#include "client/exterior_orientation.hpp"
-#include "client/trajectory_interpolation.hpp"
+#include "client/formats/event_times.hpp"
+#include "client/trajectory/exterior_orientation.hpp"
+#include "client/trajectory/trajectory_interpolation.hpp"
 
 #include <string>
 #include <string_view>

@@ -1,7 +1,7 @@
-#include "client/flight_log.hpp"
+#include "client/formats/flight_log.hpp"
 
-#include "client/lcm_log_writer.hpp"
-#include "client/progress.hpp"
+#include "client/cli/progress.hpp"
+#include "client/formats/lcm_log_writer.hpp"
 
 #include <geotraj/channels.hpp>
 #include <geotraj/mission_t.hpp>

@@ -1,4 +1,4 @@
-#include "client/html_escape.hpp"
+#include "client/formats/html_escape.hpp"
 
 namespace geotraj::client {
 

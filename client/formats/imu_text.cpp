@@ -1,7 +1,7 @@
-#include "client/imu_text.hpp"
+#include "client/formats/imu_text.hpp"
 
-#include "client/file_time.hpp"
-#include "client/numeric_text.hpp"
+#include "client/formats/file_time.hpp"
+#include "client/formats/numeric_text.hpp"
 
 namespace geotraj::client {
 

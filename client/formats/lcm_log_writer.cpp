@@ -1,4 +1,4 @@
-#include "client/lcm_log_writer.hpp"
+#include "client/formats/lcm_log_writer.hpp"
 
 #include <stdexcept>
 

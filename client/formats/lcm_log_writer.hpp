@@ -4,7 +4,7 @@
 // failed import or simulation never leaves a half-written log.
 #pragma once
 
-#include "client/output_file.hpp"
+#include "client/cli/output_file.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 

@@ -1,4 +1,4 @@
-#include "client/numeric_text.hpp"
+#include "client/formats/numeric_text.hpp"
 
 #include <cerrno>
 #include <charconv>

@@ -1,7 +1,7 @@
-#include "client/pose_json.hpp"
+#include "client/formats/pose_json.hpp"
 
-#include "client/gps_time_text.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/gps_time_text.hpp"
+#include "client/cli/time_arg.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,7 +1,7 @@
 // An interpolated pose as text and as JSON (degrees for angles), for `geotraj pose`.
 #pragma once
 
-#include "client/trajectory_interpolation.hpp"
+#include "client/trajectory/trajectory_interpolation.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-#include "client/sbet.hpp"
+#include "client/formats/sbet.hpp"
 
 #include <array>
 #include <bit>

@@ -13,7 +13,7 @@
 //   (m/s); roll, pitch, heading RMS in ARC-MINUTES.
 #pragma once
 
-#include "client/output_file.hpp"
+#include "client/cli/output_file.hpp"
 
 #include <cstdint>
 #include <cstdio>

@@ -1,8 +1,8 @@
-#include "client/track_files.hpp"
+#include "client/formats/track_files.hpp"
 
-#include "client/html_escape.hpp"
-#include "client/output_file.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/output_file.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/formats/html_escape.hpp"
 #include "service/nav/time.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "client/trajectory_csv.hpp"
+#include "client/formats/trajectory_csv.hpp"
 
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"

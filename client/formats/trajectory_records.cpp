@@ -1,4 +1,4 @@
-#include "client/trajectory_records.hpp"
+#include "client/formats/trajectory_records.hpp"
 
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"

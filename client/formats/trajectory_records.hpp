@@ -1,8 +1,8 @@
 // A stored trajectory epoch (storage::TrajectoryEpochRow) as the record of each export format.
 #pragma once
 
-#include "client/body_motion.hpp"
-#include "client/sbet.hpp"
+#include "client/formats/sbet.hpp"
+#include "client/trajectory/body_motion.hpp"
 #include "storage/solution.hpp"
 
 #include <cstdint>

@@ -1,7 +1,7 @@
-#include "client/truth_nav.hpp"
+#include "client/formats/truth_nav.hpp"
 
-#include "client/file_time.hpp"
-#include "client/numeric_text.hpp"
+#include "client/formats/file_time.hpp"
+#include "client/formats/numeric_text.hpp"
 #include "service/nav/attitude.hpp"
 
 #include <cmath>

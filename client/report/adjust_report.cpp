@@ -1,6 +1,6 @@
-#include "client/adjust_report.hpp"
+#include "client/report/adjust_report.hpp"
 
-#include "client/display_units.hpp"
+#include "client/report/display_units.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // What `geotraj adjust` prints: the summary of an adjustment as text or as one JSON object.
 #pragma once
 
-#include "client/truth_comparison.hpp"
+#include "client/trajectory/truth_comparison.hpp"
 #include "service/adjust/adjust_config.hpp"
 #include "service/adjust/result.hpp"
 

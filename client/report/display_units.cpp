@@ -1,4 +1,4 @@
-#include "client/display_units.hpp"
+#include "client/report/display_units.hpp"
 
 #include <cmath>
 

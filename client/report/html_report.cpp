@@ -1,10 +1,10 @@
-#include "client/html_report.hpp"
+#include "client/report/html_report.hpp"
 
-#include "client/display_units.hpp"
-#include "client/html_escape.hpp"
-#include "client/series_thinning.hpp"
-#include "client/svg_plot.hpp"
-#include "client/time_arg.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/formats/html_escape.hpp"
+#include "client/report/display_units.hpp"
+#include "client/report/series_thinning.hpp"
+#include "client/report/svg_plot.hpp"
 #include "service/nav/time.hpp"
 
 #include <algorithm>

@@ -3,7 +3,7 @@
 // the trajectory, its standard deviations, the DGPS residuals and the sensor errors.
 #pragma once
 
-#include "client/report_data.hpp"
+#include "client/report/report_data.hpp"
 
 #include <string>
 

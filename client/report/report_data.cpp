@@ -1,6 +1,6 @@
-#include "client/report_data.hpp"
+#include "client/report/report_data.hpp"
 
-#include "client/series_thinning.hpp"
+#include "client/report/series_thinning.hpp"
 #include "service/nav/earth.hpp"
 #include "storage/solution_repo.hpp"
 

@@ -4,7 +4,7 @@
 // of the report: seconds since the first epoch, metres, degrees.
 #pragma once
 
-#include "client/svg_plot.hpp"
+#include "client/report/svg_plot.hpp"
 #include "storage/mission.hpp"
 #include "storage/solution.hpp"
 

@@ -1,4 +1,4 @@
-#include "client/series_thinning.hpp"
+#include "client/report/series_thinning.hpp"
 
 #include <algorithm>
 #include <array>

@@ -8,7 +8,7 @@
 // 900 columns gives at most 3,600 points per curve.
 #pragma once
 
-#include "client/svg_plot.hpp"
+#include "client/report/svg_plot.hpp"
 
 #include <cstdint>
 #include <vector>

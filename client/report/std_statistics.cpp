@@ -1,4 +1,4 @@
-#include "client/std_statistics.hpp"
+#include "client/report/std_statistics.hpp"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
-#include "client/svg_plot.hpp"
+#include "client/report/svg_plot.hpp"
 
-#include "client/html_escape.hpp"
+#include "client/formats/html_escape.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "client/body_motion.hpp"
+#include "client/trajectory/body_motion.hpp"
 
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"

@@ -1,4 +1,4 @@
-#include "client/epoch_selection.hpp"
+#include "client/trajectory/epoch_selection.hpp"
 
 #include <algorithm>
 #include <cmath>

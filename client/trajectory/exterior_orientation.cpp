@@ -1,4 +1,4 @@
-#include "client/exterior_orientation.hpp"
+#include "client/trajectory/exterior_orientation.hpp"
 
 #include "service/nav/lever_arm.hpp"
 

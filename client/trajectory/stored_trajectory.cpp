@@ -1,6 +1,6 @@
 // Stored epochs -> adjust::TrajectoryEpoch: the attitude back to a quaternion (ZYX Euler,
 // service/nav/attitude.hpp), everything else copied.
-#include "client/stored_trajectory.hpp"
+#include "client/trajectory/stored_trajectory.hpp"
 
 #include "service/nav/attitude.hpp"
 

@@ -1,4 +1,4 @@
-#include "client/trajectory_interpolation.hpp"
+#include "client/trajectory/trajectory_interpolation.hpp"
 
 #include <algorithm>
 #include <cmath>

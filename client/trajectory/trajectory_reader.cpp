@@ -1,6 +1,6 @@
-#include "client/trajectory_reader.hpp"
+#include "client/trajectory/trajectory_reader.hpp"
 
-#include "client/gps_time_text.hpp"
+#include "client/cli/gps_time_text.hpp"
 #include "service/nav/time.hpp"
 
 #include <limits>

@@ -1,10 +1,10 @@
 // A stored solution's trajectory read around the instants asked for, not loaded whole: each
 // pose reads the epoch at or after the instant and the one before it through indexed range
 // queries of SolutionRepo (storage/time_range.hpp), then interpolates
-// (client/trajectory_interpolation.hpp).
+// (client/trajectory/trajectory_interpolation.hpp).
 #pragma once
 
-#include "client/trajectory_interpolation.hpp"
+#include "client/trajectory/trajectory_interpolation.hpp"
 #include "storage/database.hpp"
 #include "storage/solution.hpp"
 #include "storage/solution_repo.hpp"

@@ -1,4 +1,4 @@
-#include "client/truth_comparison.hpp"
+#include "client/trajectory/truth_comparison.hpp"
 
 #include "service/adjust/adjust_error.hpp"
 #include "service/adjust/unknowns.hpp"

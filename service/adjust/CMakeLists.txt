@@ -1,4 +1,5 @@
-# The least-squares GPS/INS integration: uses nav and Eigen only, no I/O.
+# The least-squares GPS/INS integration, no I/O.
+# May use: service/nav, Eigen; never service/sim (the root CMakeLists.txt checks the links).
 add_library(geotraj_adjust
     adjust_config.cpp
     adjustment.cpp

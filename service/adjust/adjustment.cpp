@@ -28,7 +28,8 @@ using Clock = std::chrono::steady_clock;
 // to kilometres in the turns.
 constexpr double kPoorFit = 100.0;
 // Corrections (in std) below which a step that fails to reduce v'Pv means convergence: the
-// forward-difference design matrix leaves corrections of ~1e-3 std that no step can remove.
+// forward-difference design matrix leaves small corrections that no step can remove (the
+// "largest correction" of the iteration log, printed by tests/adjust/accuracy_test.cpp).
 constexpr double kNoiseFloor = 0.05;
 // Iterations allowed to stage 1 (per start); it only has to get the initial values close.
 constexpr int kStage1Iterations = 8;

@@ -25,9 +25,9 @@ namespace geotraj::adjust {
 // Called with a short description of each step ("iteration 3: v'Pv = ..."); may be empty.
 using ProgressLog = std::function<void(const std::string &)>;
 
-// Asked before each arc of every pass over the IMU data (a pass over an hour at 200 Hz takes
-// about a second), possibly from several threads at once; returning true stops the run with
-// adjust::Cancelled. A service uses it to abandon a job when it is asked to stop. May be empty.
+// Asked before each arc of every pass over the IMU data (the time a pass takes:
+// tests/bench/adjust_bench.cpp prints it), possibly from several threads at once; returning
+// true stops the run with adjust::Cancelled. A service uses it to abandon a job when it is asked to stop. May be empty.
 using CancelCheck = std::function<bool()>;
 
 // Throws AdjustError for input the adjustment cannot use (the message says what and when),

@@ -1,17 +1,12 @@
-# Navigation core: pure functions and value types, Eigen only, no I/O.
+# Navigation core: pure functions and value types, Eigen only, no I/O: the WGS84 earth model
+# and normal gravity, attitude, strapdown mechanization, the IMU sensor-error model, lever arm.
+# May use: Eigen (nothing else of the project).
 add_library(geotraj_nav
     attitude.cpp
-    dgps_simulator.cpp
     earth.cpp
-    flight_path.cpp
-    flight_plan.cpp
     imu_errors.cpp
-    imu_simulator.cpp
     lever_arm.cpp
     mechanization.cpp
-    quadrature.cpp
-    reference_trajectory.cpp
-    sim_random.cpp
 )
 target_include_directories(geotraj_nav PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(geotraj_nav PUBLIC Eigen3::Eigen)

@@ -12,17 +12,16 @@
 //    update as TwoSample (coning-corrected body rotation, n-frame rotation from the earth
 //    terms at i-1).
 //
-// Measured on noise-free simulated data, started from the true state (the tests
-// tests/nav/mechanization_test.cpp and mechanization_flight_test.cpp print these):
-//   10-minute survey flight, two 180-deg turns, 200 Hz (this project's simulator), max error:
-//     TwoSample     pos 1.0e-5 m, vel 1.3e-8 m/s, att 1.9e-11 rad
-//     PaperSimpson  pos 4.0e-2 m, vel 1.4e-4 m/s, att 5.5e-8 rad (first order in dt: the earth
-//                   terms held at i-2 over two intervals; 9 cm at 100 Hz, 9 mm at 1 kHz)
-//   stationary, 1 h at 100 Hz: TwoSample 3.3e-5 m, PaperSimpson 1.3e-6 m, both 2e-13 rad
-//   gnss-ins-sim dev-southern-ew, 508 s at 100 Hz (a third-party simulator whose own
-//   discretization leaves 0.254 m): TwoSample 0.256 m at the end (as the data set's
-//   independent mechanization), PaperSimpson 0.212 m; attitude 2.8e-5 / 2.2e-5 deg
-// so TwoSample is the default.
+// PaperSimpson is first order in dt in a turning flight: the earth terms are held at i-2 over
+// two intervals. The scheme was chosen by the error of each on noise-free data started from
+// the true state, which these tests print (and bound):
+//   tests/nav/mechanization_flight_test.cpp  MechanizationFlight.TenMinuteSurveyFlightPerfectImu
+//                                            (this project's simulator, turns, 200 Hz)
+//   tests/nav/mechanization_test.cpp         Mechanization.StationaryOneHourStaysPut (1 h at rest)
+//                                            GnssInsSimFlight.PerfectImuDriftWithinBounds (a
+//                                            third-party simulator; its own discretization
+//                                            floor is in ../shared/data/gnss-ins-sim/dev-southern-ew/)
+// TwoSample is the default: the most accurate of the two in the turning flights.
 #pragma once
 
 #include "service/nav/imu_errors.hpp"
@@ -58,7 +57,8 @@ void mechanize(InsState &s, const ImuSample &raw, const ImuErrors &errors, Schem
 // this is the inner loop of the numerical design matrix (paper §3.2). Copies that share
 // copy k-1's errors share its corrected increments; copies within ~60 m of copy 0 expand the
 // earth terms (gravity, earth and transport rate) about copy 0's instead of evaluating them,
-// which agrees with separate steps to ~1e-12 relative.
+// which agrees with separate steps to rounding (the neglected terms: mechanization.cpp; checked
+// by tests/nav/mechanization_test.cpp, Mechanization.LockstepEqualsSingleSteps).
 void mechanize_lockstep(std::span<InsState> states, std::span<const ImuErrors> errors, const ImuSample &raw,
                         Scheme scheme = Scheme::TwoSample);
 

@@ -1,4 +1,5 @@
 # The recorder: LCM subscription, validation, mission lifecycle, hand-off to storage.
+# May use: storage, lcmtypes.
 add_library(geotraj_recorder
     ingest.cpp
     mission_book.cpp

@@ -1,13 +1,13 @@
-#include "service/nav/dgps_simulator.hpp"
+#include "service/sim/dgps_simulator.hpp"
 
 #include "service/nav/lever_arm.hpp"
-#include "service/nav/sim_random.hpp"
+#include "service/sim/sim_random.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 namespace {
 
@@ -116,14 +116,14 @@ DgpsSimResult simulate_dgps(const ReferenceTrajectory &traj, const DgpsSimConfig
             continue;
         }
         const TrueState s = traj.at(t);
-        DgpsFix fix;
+        nav::DgpsFix fix;
         fix.utime = cfg.t0_utime + t_us;
         // antenna = IMU centre + C_bn l_b, then the errors, all through ECEF (lever_arm.hpp)
-        fix.pos = offset_geodetic(s.pos, s.C_bn * cfg.lever_arm_b_m + err_ned);
+        fix.pos = nav::offset_geodetic(s.pos, s.C_bn * cfg.lever_arm_b_m + err_ned);
         fix.std_ned_m = std_ned;
         if (cfg.with_velocity) {
             fix.has_velocity = true;
-            fix.vel_n = lever_arm_velocity_n(s.pos, s.vel_n, s.C_bn, s.w_ib_b, cfg.lever_arm_b_m) + vel_noise;
+            fix.vel_n = nav::lever_arm_velocity_n(s.pos, s.vel_n, s.C_bn, s.w_ib_b, cfg.lever_arm_b_m) + vel_noise;
             fix.std_vel_ned_mps = cfg.vel_noise_std_ned_mps;
         }
         fix.fix_type = cfg.fix_type;
@@ -136,4 +136,4 @@ DgpsSimResult simulate_dgps(const ReferenceTrajectory &traj, const DgpsSimConfig
     return res;
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

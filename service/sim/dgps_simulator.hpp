@@ -5,8 +5,8 @@
 #pragma once
 
 #include "service/nav/dgps_fix.hpp"
-#include "service/nav/imu_simulator.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/imu_simulator.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <Eigen/Core>
 
@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 // A time interval [start_s, end_s) from the flight start, s.
 struct TimeInterval {
@@ -48,7 +48,7 @@ struct DgpsOutlier {
 };
 
 struct DgpsSimResult {
-    std::vector<DgpsFix> fixes;
+    std::vector<nav::DgpsFix> fixes;
     std::vector<DgpsOutlier> outliers;
 };
 
@@ -59,4 +59,4 @@ struct DgpsSimResult {
 // inside outages, so an outage does not change the errors of the other fixes.
 DgpsSimResult simulate_dgps(const ReferenceTrajectory &traj, const DgpsSimConfig &cfg);
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

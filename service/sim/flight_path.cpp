@@ -1,6 +1,6 @@
-#include "service/nav/flight_path.hpp"
+#include "service/sim/flight_path.hpp"
 
-#include "service/nav/quadrature.hpp"
+#include "service/sim/quadrature.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 namespace {
 
@@ -310,4 +310,4 @@ PlanarState planar_state_at(const FlightSegment &s, double tau) {
     return p;
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

@@ -4,13 +4,13 @@
 // turn-rate ramps (no closed form there). Times in s from the flight start.
 #pragma once
 
-#include "service/nav/flight_plan.hpp"
+#include "service/sim/flight_plan.hpp"
 
 #include <Eigen/Core>
 
 #include <vector>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 enum class SegmentKind {
     Static,     // at rest
@@ -74,4 +74,4 @@ const FlightSegment &segment_at(const FlightPath &path, double t_s);
 PlanarState planar_state(const FlightSegment &seg, double t_s);
 PlanarState planar_state_at(const FlightSegment &seg, double tau_s);
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

@@ -1,10 +1,10 @@
-#include "service/nav/flight_plan.hpp"
+#include "service/sim/flight_plan.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 namespace {
 
@@ -44,4 +44,4 @@ void validate_flight_plan(const FlightPlan &p) {
             "duration must be >= 0 (got " + std::to_string(p.duration_s) + " s)");
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

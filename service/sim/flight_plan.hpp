@@ -6,7 +6,7 @@
 
 #include <numbers>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 inline constexpr double kDegToRad = std::numbers::pi / 180.0;
 
@@ -34,4 +34,4 @@ struct FlightPlan {
 // Throws std::invalid_argument naming the first field out of range.
 void validate_flight_plan(const FlightPlan &plan);
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

@@ -1,13 +1,13 @@
-#include "service/nav/imu_simulator.hpp"
+#include "service/sim/imu_simulator.hpp"
 
-#include "service/nav/sim_random.hpp"
+#include "service/sim/sim_random.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 namespace {
 
@@ -52,12 +52,12 @@ void validate(const ImuSimConfig &c) {
 }
 
 // The constant errors: given, or drawn per axis from N(0, std).
-ImuErrors constant_errors(const ImuSimConfig &c) {
+nav::ImuErrors constant_errors(const ImuSimConfig &c) {
     if (c.errors) {
         return *c.errors;
     }
     SimRng rng(c.seed, kStreamConstant);
-    ImuErrors e;
+    nav::ImuErrors e;
     e.accel_bias_mps2 = c.accel_bias_std_mps2 * rng.normal3();
     e.gyro_bias_radps = c.gyro_bias_std_radps * rng.normal3();
     e.accel_scale = c.accel_scale_std * rng.normal3();
@@ -116,8 +116,8 @@ ImuSimConfig imu_preset(std::string_view name) {
 
 std::vector<std::string> imu_preset_names() { return {"navigation", "tactical-mems", "bias-only", "perfect"}; }
 
-ImuSample true_imu_increment(const ReferenceTrajectory &traj, double t_begin_s, double dt_s,
-                             const GaussLegendre &rule) {
+nav::ImuSample true_imu_increment(const ReferenceTrajectory &traj, double t_begin_s, double dt_s,
+                                  const GaussLegendre &rule) {
     // Split the interval at the segment boundaries inside it: the integrands are analytic within
     // a segment but their derivatives jump at the boundaries (raised-cosine ramps are C1).
     // Each piece is integrated in its segment's own time tau = t - t0: the pieces' lengths then
@@ -150,7 +150,7 @@ ImuSample true_imu_increment(const ReferenceTrajectory &traj, double t_begin_s, 
         }
         a = b;
     }
-    ImuSample out;
+    nav::ImuSample out;
     out.dt_s = dt_s;
     out.dtheta_b = sum.head<3>();
     out.dvel_b = sum.tail<3>();
@@ -158,7 +158,7 @@ ImuSample true_imu_increment(const ReferenceTrajectory &traj, double t_begin_s, 
 }
 
 ImuSimReport simulate_imu(const ReferenceTrajectory &traj, const ImuSimConfig &cfg,
-                          const std::function<void(const ImuSample &)> &sink) {
+                          const std::function<void(const nav::ImuSample &)> &sink) {
     validate(cfg);
     const int64_t dt_us = interval_us(cfg.rate_hz);
     const double dt = static_cast<double>(dt_us) * 1e-6;
@@ -185,15 +185,15 @@ ImuSimReport simulate_imu(const ReferenceTrajectory &traj, const ImuSimConfig &c
         rep.gyro_gm_radps.reserve(static_cast<std::size_t>(n_samples));
     }
 
-    ImuErrors err = rep.errors;
+    nav::ImuErrors err = rep.errors;
     for (int64_t k = 1; k <= n_samples; ++k) {
         const double t_a = static_cast<double>((k - 1) * dt_us) * 1e-6;
-        ImuSample truth = true_imu_increment(traj, t_a, dt, rule);
+        nav::ImuSample truth = true_imu_increment(traj, t_a, dt, rule);
         truth.utime = cfg.t0_utime + k * dt_us;
 
         err.accel_bias_mps2 = rep.errors.accel_bias_mps2 + accel_gm.b;
         err.gyro_bias_radps = rep.errors.gyro_bias_radps + gyro_gm.b;
-        ImuSample raw = apply_imu_errors(truth, err);
+        nav::ImuSample raw = nav::apply_imu_errors(truth, err);
         if (white) {
             raw.dtheta_b += gyro_white * white_rng.normal3();
             raw.dvel_b += accel_white * white_rng.normal3();
@@ -223,8 +223,8 @@ ImuSimResult simulate_imu(const ReferenceTrajectory &traj, const ImuSimConfig &c
     ImuSimResult res;
     const int64_t dt_us = interval_us(cfg.rate_hz);
     res.samples.reserve(static_cast<std::size_t>(traj.end_s() * 1e6 / static_cast<double>(dt_us)) + 1);
-    res.report = simulate_imu(traj, cfg, [&](const ImuSample &s) { res.samples.push_back(s); });
+    res.report = simulate_imu(traj, cfg, [&](const nav::ImuSample &s) { res.samples.push_back(s); });
     return res;
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

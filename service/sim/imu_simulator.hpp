@@ -9,9 +9,9 @@
 
 #include "service/nav/imu_errors.hpp"
 #include "service/nav/imu_sample.hpp"
-#include "service/nav/quadrature.hpp"
-#include "service/nav/reference_trajectory.hpp"
 #include "service/nav/time.hpp"
+#include "service/sim/quadrature.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <Eigen/Core>
 
@@ -22,7 +22,7 @@
 #include <string_view>
 #include <vector>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 // Unit conversions for the datasheet units of IMU errors (to SI).
 inline constexpr double kRadpsPerDegph = kDegToRad / 3600.0;           // deg/h -> rad/s
@@ -33,7 +33,7 @@ inline constexpr double kPerPpm = 1e-6;                                // ppm ->
 
 // Default start of simulated data: GPS week 2400, 300000 s of week (7 January 2026),
 // the value of gps_to_utime(2400, 300000.0).
-inline constexpr int64_t kDefaultSimT0Utime = (2400 * kSecondsPerWeek + 300'000) * kMicrosPerSecond;
+inline constexpr int64_t kDefaultSimT0Utime = (2400 * nav::kSecondsPerWeek + 300'000) * nav::kMicrosPerSecond;
 
 struct ImuSimConfig {
     double rate_hz = 200.0;                // sample rate; 1e6/rate_hz must be a whole number of µs
@@ -46,7 +46,7 @@ struct ImuSimConfig {
     double gyro_bias_std_radps = 0.0;
     double accel_scale_std = 0.0; // dimensionless (1 ppm = 1e-6)
     double gyro_scale_std = 0.0;
-    std::optional<ImuErrors> errors; // explicit constant errors (incl. g-sensitivity), no draws
+    std::optional<nav::ImuErrors> errors; // explicit constant errors (incl. g-sensitivity), no draws
 
     // Bias instability: per axis a first-order Gauss-Markov process with stationary std sigma
     // and correlation time tau, b_{k+1} = exp(-dt/tau) b_k + sigma sqrt(1 - exp(-2 dt/tau)) w_k:
@@ -67,7 +67,7 @@ struct ImuSimConfig {
 
 // The errors the simulator actually realized.
 struct ImuSimReport {
-    ImuErrors errors; // the constant errors (drawn or given)
+    nav::ImuErrors errors; // the constant errors (drawn or given)
     int64_t samples = 0;
     double dt_s = 0.0;
     // The Gauss-Markov bias part (add errors.*_bias for the total bias) over the first and
@@ -81,7 +81,7 @@ struct ImuSimReport {
 };
 
 struct ImuSimResult {
-    std::vector<ImuSample> samples; // sample k = 1..K ends at t_k = k dt; utime = t0_utime + round(t_k 1e6)
+    std::vector<nav::ImuSample> samples; // sample k = 1..K ends at t_k = k dt; utime = t0_utime + round(t_k 1e6)
     ImuSimReport report;
 };
 
@@ -100,12 +100,13 @@ std::vector<std::string> imu_preset_names();
 
 // Simulates the whole flight, every sample handed to `sink` in time order (no storage).
 ImuSimReport simulate_imu(const ReferenceTrajectory &traj, const ImuSimConfig &cfg,
-                          const std::function<void(const ImuSample &)> &sink);
+                          const std::function<void(const nav::ImuSample &)> &sink);
 // The same, collected in a vector (1 h at 200 Hz is 720,000 samples, 50 MB).
 ImuSimResult simulate_imu(const ReferenceTrajectory &traj, const ImuSimConfig &cfg);
 
 // The exact (error-free) increments over (t_begin_s, t_begin_s + dt_s], integrated with `rule`
 // on each piece between segment boundaries; utime is left for the caller.
-ImuSample true_imu_increment(const ReferenceTrajectory &traj, double t_begin_s, double dt_s, const GaussLegendre &rule);
+nav::ImuSample true_imu_increment(const ReferenceTrajectory &traj, double t_begin_s, double dt_s,
+                                  const GaussLegendre &rule);
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

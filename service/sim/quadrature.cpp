@@ -1,4 +1,4 @@
-#include "service/nav/quadrature.hpp"
+#include "service/sim/quadrature.hpp"
 
 #include <cmath>
 #include <limits>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 GaussLegendre gauss_legendre(int n) {
     if (n < 1 || n > 64) {
@@ -18,7 +18,7 @@ GaussLegendre gauss_legendre(int n) {
     const int half = (n + 1) / 2; // the roots are symmetric about 0
     // Newton's iteration and the weights in long double (64-bit mantissa on x86), so that the
     // rounded double nodes and weights are as exact as possible (the weights then sum to 2
-    // within an ulp; in double the 4-point weights sum to 2 - 4.4e-16).
+    // within an ulp, where computed in double they miss it by a few ulps).
     using Real = long double;
     for (int i = 0; i < half; ++i) {
         // Initial guess for the i-th largest root of P_n (A&S eq. 22.16.6), then Newton.
@@ -53,4 +53,4 @@ GaussLegendre gauss_legendre(int n) {
     return rule;
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

@@ -6,7 +6,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 struct GaussLegendre {
     std::vector<double> nodes;   // abscissae x_i in (-1, 1), ascending
@@ -28,4 +28,4 @@ template <class F> auto integrate(const GaussLegendre &rule, double a, double b,
     return Value(half * sum);
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

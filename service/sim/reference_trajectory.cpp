@@ -1,4 +1,4 @@
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include "service/nav/time.hpp"
 #include "service/nav/wgs84.hpp"
@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <string>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 ReferenceTrajectory::ReferenceTrajectory(const FlightPlan &plan) : plan_(plan), path_(build_flight_path(plan)) {
-    const Radii r0 = radii(plan.lat0_rad);
+    const nav::Radii r0 = nav::radii(plan.lat0_rad);
     M0h_m_ = r0.M_m + plan.h0_m;
     N0hcos_m_ = (r0.N_m + plan.h0_m) * std::cos(plan.lat0_rad);
 }
@@ -70,12 +70,12 @@ TrueState ReferenceTrajectory::evaluate(const FlightSegment &seg, double tau_s, 
     // dM/dlat = 3 a (1-e^2) e^2 sin cos / w2^(5/2), dN/dlat = a e^2 sin cos / w2^(3/2)
     // (differentiating Groves eq. 2.105, 2.106).
     const double sl = std::sin(lat), cl = std::cos(lat);
-    const double w2 = 1.0 - wgs84::kE2 * sl * sl;
+    const double w2 = 1.0 - nav::wgs84::kE2 * sl * sl;
     const double w = std::sqrt(w2);
-    const double N = wgs84::kA / w;
-    const double M = wgs84::kA * (1.0 - wgs84::kE2) / (w2 * w);
-    const double dN = wgs84::kA * wgs84::kE2 * sl * cl / (w2 * w);
-    const double dM = 3.0 * wgs84::kA * (1.0 - wgs84::kE2) * wgs84::kE2 * sl * cl / (w2 * w2 * w);
+    const double N = nav::wgs84::kA / w;
+    const double M = nav::wgs84::kA * (1.0 - nav::wgs84::kE2) / (w2 * w);
+    const double dN = nav::wgs84::kA * nav::wgs84::kE2 * sl * cl / (w2 * w);
+    const double dM = 3.0 * nav::wgs84::kA * (1.0 - nav::wgs84::kE2) * nav::wgs84::kE2 * sl * cl / (w2 * w2 * w);
 
     // v^n = (latdot (M+h), londot (N+h) cos lat, -hdot)  (Groves eq. 2.111 solved for v)
     const Eigen::Vector3d vel_n(latdot * (M + h), londot * (N + h) * cl, 0.0);
@@ -95,15 +95,15 @@ TrueState ReferenceTrajectory::evaluate(const FlightSegment &seg, double tau_s, 
     // (rolldot - yawdot sin p, pitchdot cos r + yawdot sin r cos p, -pitchdot sin r + yawdot cos r cos p)
     const Eigen::Vector3d w_nb_b(rolldot - yawdot * sp, pitchdot * cr + yawdot * sr * cp,
                                  -pitchdot * sr + yawdot * cr * cp);
-    const Euler euler{roll, pitch, yaw};
-    const Eigen::Matrix3d C_bn = euler_to_dcm(euler);
+    const nav::Euler euler{roll, pitch, yaw};
+    const Eigen::Matrix3d C_bn = nav::euler_to_dcm(euler);
 
     // Earth rate (Groves eq. 5.41) and transport rate, the latter from the geodetic rates,
     // w_en^n = (londot cos lat, -latdot, -londot sin lat), which equals Groves eq. 5.44 with
     // the true velocity above.
-    const Eigen::Vector3d w_ie_n(wgs84::kOmegaIe * cl, 0.0, -wgs84::kOmegaIe * sl);
+    const Eigen::Vector3d w_ie_n(nav::wgs84::kOmegaIe * cl, 0.0, -nav::wgs84::kOmegaIe * sl);
     const Eigen::Vector3d w_en_n(londot * cl, -latdot, -londot * sl);
-    const Eigen::Vector3d g_n(0.0, 0.0, normal_gravity(lat, h));
+    const Eigen::Vector3d g_n(0.0, 0.0, nav::normal_gravity(lat, h));
 
     TrueState s;
     // w_ib^b = w_nb^b + C_nb (w_ie^n + w_en^n): angular rates add along the frame chain
@@ -119,9 +119,9 @@ TrueState ReferenceTrajectory::evaluate(const FlightSegment &seg, double tau_s, 
     s.pos = {lat, lon, h};
     s.vel_n = vel_n;
     s.accel_n = acc_n;
-    s.euler = {roll, pitch, wrap_pi(yaw)};
+    s.euler = {roll, pitch, nav::wrap_pi(yaw)};
     s.euler_rate_radps = {rolldot, pitchdot, yawdot};
-    s.q_bn = euler_to_quat(euler);
+    s.q_bn = nav::euler_to_quat(euler);
     s.C_bn = C_bn;
     s.w_nb_b = w_nb_b;
     s.ne_m = p.ne_m;
@@ -130,14 +130,14 @@ TrueState ReferenceTrajectory::evaluate(const FlightSegment &seg, double tau_s, 
     return s;
 }
 
-NavState truth_state(const ReferenceTrajectory &traj, double t_s, int64_t t0_utime) {
+nav::NavState truth_state(const ReferenceTrajectory &traj, double t_s, int64_t t0_utime) {
     const TrueState s = traj.at(t_s);
-    NavState n;
-    n.utime = t0_utime + s_to_utime(t_s);
+    nav::NavState n;
+    n.utime = t0_utime + nav::s_to_utime(t_s);
     n.pos = s.pos;
     n.vel_n = s.vel_n;
     n.q_bn = s.q_bn;
     return n;
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

@@ -14,23 +14,23 @@
 
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
-#include "service/nav/flight_path.hpp"
-#include "service/nav/flight_plan.hpp"
 #include "service/nav/nav_state.hpp"
+#include "service/sim/flight_path.hpp"
+#include "service/sim/flight_plan.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include <cstdint>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 struct TrueState {
     double t_s = 0.0;                                           // time from the flight start, s
-    Geodetic pos;                                               // IMU centre, WGS84
+    nav::Geodetic pos;                                          // IMU centre, WGS84
     Eigen::Vector3d vel_n = Eigen::Vector3d::Zero();            // velocity w.r.t. the earth, NED, m/s
     Eigen::Vector3d accel_n = Eigen::Vector3d::Zero();          // d(vel_n)/dt, m/s^2
-    Euler euler;                                                // roll, pitch, yaw (yaw wrapped to (-pi, pi])
+    nav::Euler euler;                                           // roll, pitch, yaw (yaw wrapped to (-pi, pi])
     Eigen::Vector3d euler_rate_radps = Eigen::Vector3d::Zero(); // (rolldot, pitchdot, yawdot)
     Eigen::Quaterniond q_bn = Eigen::Quaterniond::Identity();   // attitude, body -> NED
     Eigen::Matrix3d C_bn = Eigen::Matrix3d::Identity();         // the same as a DCM
@@ -74,6 +74,6 @@ private:
 };
 
 // The truth as a NavState, utime = t0_utime + round(t_s * 1e6).
-NavState truth_state(const ReferenceTrajectory &traj, double t_s, int64_t t0_utime);
+nav::NavState truth_state(const ReferenceTrajectory &traj, double t_s, int64_t t0_utime);
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

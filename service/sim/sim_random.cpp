@@ -1,9 +1,9 @@
-#include "service/nav/sim_random.hpp"
+#include "service/sim/sim_random.hpp"
 
 #include <cmath>
 #include <numbers>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 namespace {
 
@@ -42,4 +42,4 @@ Eigen::Vector3d SimRng::normal3() {
     return {x, y, z};
 }
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

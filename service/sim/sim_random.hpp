@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <random>
 
-namespace geotraj::nav {
+namespace geotraj::sim {
 
 class SimRng {
 public:
@@ -32,4 +32,4 @@ private:
     bool has_spare_ = false;
 };
 
-} // namespace geotraj::nav
+} // namespace geotraj::sim

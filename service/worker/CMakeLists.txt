@@ -1,4 +1,5 @@
 # The worker: runs queued jobs through the adjustment, stores and publishes the solutions.
+# May use: service/adjust, service/nav, storage, lcmtypes.
 add_library(geotraj_worker
     job_runner.cpp
     mission_input.cpp

@@ -1,5 +1,5 @@
 add_library(geotraj_test_scenario STATIC scenario.cpp)
-target_link_libraries(geotraj_test_scenario PUBLIC geotraj_adjust geotraj_nav)
+target_link_libraries(geotraj_test_scenario PUBLIC geotraj_adjust geotraj_sim geotraj_nav)
 geotraj_target_settings(geotraj_test_scenario)
 
 geotraj_test(adjust_accuracy_test accuracy_test.cpp)

@@ -28,14 +28,14 @@ void print_parameters(const adjust::AdjustResult &r, const nav::ImuErrors *truth
 // S1, the paper's formulation: one arc over a 10-minute flight with two turns, bias-only IMU,
 // 1 Hz DGPS, initial values off by 2 m, 0.5 m/s, 1 deg roll/pitch, 5 deg heading.
 TEST(AdjustAccuracy, S1PaperFormulationOneArc) {
-    nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+    sim::ImuSimConfig imu = sim::imu_preset("bias-only");
     imu.seed = 11;
-    nav::DgpsSimConfig dgps;
+    sim::DgpsSimConfig dgps;
     dgps.seed = 12;
     const Flight f = test::simulate_flight(test::survey_plan(600.0, 3), imu, dgps);
 
     adjust::AdjustInput in = f.input();
-    nav::NavState x0 = nav::truth_state(f.traj, 0.0, imu.t0_utime);
+    nav::NavState x0 = sim::truth_state(f.traj, 0.0, imu.t0_utime);
     adjust::Vector9d off;
     off << 2.0, -2.0, 2.0, 0.5, -0.5, 0.5, 1.0 * kDeg, -1.0 * kDeg, 5.0 * kDeg;
     in.initial_state = adjust::apply_state_correction(x0, off);
@@ -69,14 +69,14 @@ TEST(AdjustAccuracy, S1PaperFormulationOneArc) {
 namespace {
 
 // S2's flight: navigation-grade IMU, one hour, six lines, 1 Hz DGPS 5/8 cm.
-nav::ImuSimConfig navigation_imu() {
-    nav::ImuSimConfig imu = nav::imu_preset("navigation");
+sim::ImuSimConfig navigation_imu() {
+    sim::ImuSimConfig imu = sim::imu_preset("navigation");
     imu.seed = 21;
     return imu;
 }
 
-nav::DgpsSimConfig dgps_1hz(uint64_t seed) {
-    nav::DgpsSimConfig d;
+sim::DgpsSimConfig dgps_1hz(uint64_t seed) {
+    sim::DgpsSimConfig d;
     d.seed = seed;
     return d;
 }
@@ -161,14 +161,14 @@ TEST_F(NavigationFlight, ArcLengthTable) {
 
 // S4: 1 % of the DGPS epochs off by 1-5 m.
 TEST_F(NavigationFlight, S4Outliers) {
-    nav::DgpsSimConfig d = dgps_1hz(22);
+    sim::DgpsSimConfig d = dgps_1hz(22);
     d.outlier_fraction = 0.01;
     const Flight f{flight_->traj, flight_->imu_config, flight_->imu, {}};
     Flight g = f;
-    nav::DgpsSimConfig dd = d;
+    sim::DgpsSimConfig dd = d;
     dd.imu_rate_hz = flight_->imu_config.rate_hz;
     dd.t0_utime = flight_->imu_config.t0_utime;
-    g.dgps = nav::simulate_dgps(g.traj, dd);
+    g.dgps = sim::simulate_dgps(g.traj, dd);
     ASSERT_GT(g.dgps.outliers.size(), 20u);
     const Solved r = run(g, navigation_config(), "S4");
     std::vector<char> is_outlier(g.dgps.fixes.size(), 0);
@@ -195,17 +195,17 @@ TEST_F(NavigationFlight, S5Outage) {
     const auto &segs = flight_->traj.path().segments;
     double t_out = 0.0;
     for (const auto &s : segs) {
-        if (s.kind == nav::SegmentKind::Line && s.index == 2) {
+        if (s.kind == sim::SegmentKind::Line && s.index == 2) {
             t_out = 0.5 * (s.t0_s + s.t1_s) - 30.0;
         }
     }
     ASSERT_GT(t_out, 0.0);
     Flight g = *flight_;
-    nav::DgpsSimConfig d = dgps_1hz(22);
+    sim::DgpsSimConfig d = dgps_1hz(22);
     d.outages.push_back({t_out, t_out + 60.0});
     d.imu_rate_hz = flight_->imu_config.rate_hz;
     d.t0_utime = flight_->imu_config.t0_utime;
-    g.dgps = nav::simulate_dgps(g.traj, d);
+    g.dgps = sim::simulate_dgps(g.traj, d);
     const Solved r = run(g, navigation_config(), "S5");
     double worst = 0.0, worst_ratio = 0.0, worst_t = 0.0;
     int worst_k = 0;
@@ -215,7 +215,7 @@ TEST_F(NavigationFlight, S5Outage) {
         if (t < t_out || t > t_out + 60.0) {
             continue;
         }
-        const nav::NavState truth = nav::truth_state(g.traj, t, g.imu_config.t0_utime);
+        const nav::NavState truth = sim::truth_state(g.traj, t, g.imu_config.t0_utime);
         const Eigen::Vector3d dp = adjust::position_difference_ned(e.state.pos, truth.pos);
         worst = std::max(worst, dp.norm());
         for (int k = 0; k < 3; ++k) {
@@ -264,7 +264,7 @@ TEST_F(NavigationFlight, S6ConvergenceBasin) {
 // the number of turns: 4 cm after 3 turns, 2 cm after 11; this flight has 11 (1 h, 12 lines).
 TEST(AdjustAccuracy, S7LeverArm) {
     const Eigen::Vector3d lever(0.45, -0.30, -1.25);
-    nav::DgpsSimConfig d = dgps_1hz(72);
+    sim::DgpsSimConfig d = dgps_1hz(72);
     d.lever_arm_b_m = lever;
     const Flight f = test::simulate_flight(test::survey_plan(3600.0, 12), navigation_imu(), d);
     adjust::AdjustConfig cfg = navigation_config();
@@ -286,7 +286,7 @@ TEST(AdjustAccuracy, S7LeverArm) {
 // so the heading error grows with the line length: 0.19-0.20 deg RMS with four 7-minute
 // lines (at the target, and as the reported std say), 0.08 deg with six 4-minute lines.
 TEST(AdjustAccuracy, S3TacticalMems) {
-    nav::ImuSimConfig imu = nav::imu_preset("tactical-mems");
+    sim::ImuSimConfig imu = sim::imu_preset("tactical-mems");
     imu.seed = 31;
     const Flight f = test::simulate_flight(test::survey_plan(1800.0, 6), imu, dgps_1hz(32));
     adjust::AdjustConfig cfg;

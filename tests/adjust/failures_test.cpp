@@ -17,10 +17,10 @@ using namespace geotraj;
 class ShortFlight : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+        sim::ImuSimConfig imu = sim::imu_preset("bias-only");
         imu.rate_hz = 100.0;
-        nav::DgpsSimConfig d;
-        nav::FlightPlan plan = test::survey_plan(240.0, 2);
+        sim::DgpsSimConfig d;
+        sim::FlightPlan plan = test::survey_plan(240.0, 2);
         plan.line_length_m = 3000.0;
         flight_ = new test::Flight(test::simulate_flight(plan, imu, d));
     }

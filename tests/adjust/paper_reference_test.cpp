@@ -56,16 +56,16 @@ Eigen::VectorXd predict(const Eigen::Matrix<double, kU, 1> &y, const adjust::Adj
 }
 
 TEST(PaperFormulation, DenseReferenceAgreesWithOneArc) {
-    nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+    sim::ImuSimConfig imu = sim::imu_preset("bias-only");
     imu.rate_hz = 100.0;
     imu.seed = 41;
-    nav::FlightPlan plan = test::survey_plan(200.0, 2);
+    sim::FlightPlan plan = test::survey_plan(200.0, 2);
     plan.line_length_m = 3500.0;
-    const test::Flight f = test::simulate_flight(plan, imu, nav::DgpsSimConfig{});
+    const test::Flight f = test::simulate_flight(plan, imu, sim::DgpsSimConfig{});
     adjust::AdjustInput in = f.input();
 
     // common start, off the truth
-    nav::NavState x0 = nav::truth_state(f.traj, 0.0, imu.t0_utime);
+    nav::NavState x0 = sim::truth_state(f.traj, 0.0, imu.t0_utime);
     adjust::Vector9d off;
     off << 1.0, -1.5, 0.8, 0.2, -0.1, 0.1, 0.2 * M_PI / 180, -0.3 * M_PI / 180, 2.0 * M_PI / 180;
     in.initial_state = adjust::apply_state_correction(x0, off);

@@ -18,9 +18,9 @@ using namespace geotraj;
 // A 10-minute survey flight with 1 % DGPS outliers of 1-5 m, the IMU's constant biases and
 // scale factors solved for (the model fits the data, sigma0 ~ 1).
 TEST(OutlierRejection, RoundLimitStillReacceptsEpochsThatFit) {
-    nav::DgpsSimConfig dgps;
+    sim::DgpsSimConfig dgps;
     dgps.outlier_fraction = 0.01;
-    const test::Flight f = test::simulate_flight(test::survey_plan(600.0, 2), nav::imu_preset("bias-only"), dgps);
+    const test::Flight f = test::simulate_flight(test::survey_plan(600.0, 2), sim::imu_preset("bias-only"), dgps);
     ASSERT_GE(f.dgps.outliers.size(), 5u);
 
     adjust::AdjustConfig cfg;

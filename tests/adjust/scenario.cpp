@@ -15,8 +15,8 @@ adjust::AdjustInput Flight::input() const {
     return in;
 }
 
-nav::FlightPlan survey_plan(double duration_s, int lines) {
-    nav::FlightPlan p;
+sim::FlightPlan survey_plan(double duration_s, int lines) {
+    sim::FlightPlan p;
     p.lines = lines;
     p.duration_s = duration_s;
     // lines long enough that `lines` of them with their turns fill the duration
@@ -25,13 +25,13 @@ nav::FlightPlan survey_plan(double duration_s, int lines) {
     return p;
 }
 
-Flight simulate_flight(const nav::FlightPlan &plan, const nav::ImuSimConfig &imu, const nav::DgpsSimConfig &dgps) {
-    Flight f{nav::ReferenceTrajectory(plan), imu, {}, {}};
-    f.imu = nav::simulate_imu(f.traj, imu);
-    nav::DgpsSimConfig d = dgps;
+Flight simulate_flight(const sim::FlightPlan &plan, const sim::ImuSimConfig &imu, const sim::DgpsSimConfig &dgps) {
+    Flight f{sim::ReferenceTrajectory(plan), imu, {}, {}};
+    f.imu = sim::simulate_imu(f.traj, imu);
+    sim::DgpsSimConfig d = dgps;
     d.imu_rate_hz = imu.rate_hz;
     d.t0_utime = imu.t0_utime;
-    f.dgps = nav::simulate_dgps(f.traj, d);
+    f.dgps = sim::simulate_dgps(f.traj, d);
     return f;
 }
 
@@ -44,7 +44,7 @@ Accuracy accuracy(const adjust::AdjustResult &result, const Flight &flight, int 
     for (std::size_t i = 0; i < traj.size(); i += static_cast<std::size_t>(stride)) {
         const auto &e = traj[i];
         const double t = static_cast<double>(e.state.utime - flight.imu_config.t0_utime) * 1e-6;
-        const nav::NavState truth = nav::truth_state(flight.traj, t, flight.imu_config.t0_utime);
+        const nav::NavState truth = sim::truth_state(flight.traj, t, flight.imu_config.t0_utime);
         const Eigen::Vector3d dp = adjust::position_difference_ned(e.state.pos, truth.pos);
         const Eigen::Vector3d dv = e.state.vel_n - truth.vel_n;
         const nav::Euler ee = nav::quat_to_euler(e.state.q_bn), et = nav::quat_to_euler(truth.q_bn);

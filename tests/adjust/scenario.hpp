@@ -2,10 +2,10 @@
 #pragma once
 
 #include "service/adjust/adjustment.hpp"
-#include "service/nav/dgps_simulator.hpp"
-#include "service/nav/flight_plan.hpp"
-#include "service/nav/imu_simulator.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/dgps_simulator.hpp"
+#include "service/sim/flight_plan.hpp"
+#include "service/sim/imu_simulator.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <Eigen/Core>
 
@@ -14,17 +14,17 @@
 namespace geotraj::test {
 
 struct Flight {
-    nav::ReferenceTrajectory traj;
-    nav::ImuSimConfig imu_config;
-    nav::ImuSimResult imu;
-    nav::DgpsSimResult dgps;
+    sim::ReferenceTrajectory traj;
+    sim::ImuSimConfig imu_config;
+    sim::ImuSimResult imu;
+    sim::DgpsSimResult dgps;
     adjust::AdjustInput input() const;
 };
 
 // The survey flight of the tests: `lines` lines with 180 deg turns, `duration_s` in all.
-nav::FlightPlan survey_plan(double duration_s, int lines);
+sim::FlightPlan survey_plan(double duration_s, int lines);
 
-Flight simulate_flight(const nav::FlightPlan &plan, const nav::ImuSimConfig &imu, const nav::DgpsSimConfig &dgps);
+Flight simulate_flight(const sim::FlightPlan &plan, const sim::ImuSimConfig &imu, const sim::DgpsSimConfig &dgps);
 
 struct Accuracy {
     Eigen::Vector3d pos_rms_ned_m = Eigen::Vector3d::Zero();

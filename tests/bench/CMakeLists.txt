@@ -6,7 +6,7 @@ target_link_libraries(mechanization_bench PRIVATE geotraj_nav benchmark::benchma
 geotraj_target_settings(mechanization_bench)
 
 add_executable(adjust_bench adjust_bench.cpp)
-target_link_libraries(adjust_bench PRIVATE geotraj_adjust benchmark::benchmark)
+target_link_libraries(adjust_bench PRIVATE geotraj_adjust geotraj_sim benchmark::benchmark)
 geotraj_target_settings(adjust_bench)
 
 add_executable(storage_bench storage_bench.cpp)
@@ -22,18 +22,18 @@ add_dependencies(export_bench geotraj)
 geotraj_target_settings(export_bench)
 
 add_executable(report_bench report_bench.cpp)
-target_link_libraries(report_bench PRIVATE geotraj_client_io geotraj_test_processed_mission benchmark::benchmark)
+target_link_libraries(report_bench PRIVATE geotraj_client_report geotraj_test_processed_mission benchmark::benchmark)
 geotraj_target_settings(report_bench)
 
 add_executable(pose_bench pose_bench.cpp)
-target_link_libraries(pose_bench PRIVATE geotraj_client_io benchmark::benchmark)
+target_link_libraries(pose_bench PRIVATE geotraj_client_formats benchmark::benchmark)
 geotraj_target_settings(pose_bench)
 
 # geotrajd ingest over loopback multicast: run by hand in a network namespace,
 #     tests/service/in_netns.sh build/tests/bench/ingest_bench
 find_program(LCM_LOGPLAYER lcm-logplayer)
 add_executable(ingest_bench ingest_bench.cpp)
-target_link_libraries(ingest_bench PRIVATE geotraj_storage geotraj_lcmtypes geotraj_client_io Threads::Threads)
+target_link_libraries(ingest_bench PRIVATE geotraj_storage geotraj_lcmtypes geotraj_client_formats Threads::Threads)
 geotraj_target_settings(ingest_bench)
 target_compile_definitions(ingest_bench PRIVATE GEOTRAJD_PATH="$<TARGET_FILE:geotrajd>" GEOTRAJ_EXE="$<TARGET_FILE:geotraj>"
                                                 LCM_LOGPLAYER_PATH="${LCM_LOGPLAYER}")

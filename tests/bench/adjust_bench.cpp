@@ -3,9 +3,9 @@
 // <= 1 GiB peak memory. Prints the time per iteration, the split between the passes over the
 // IMU data (mechanization of the lockstep copies) and forming/solving the normal equations.
 #include "service/adjust/adjustment.hpp"
-#include "service/nav/dgps_simulator.hpp"
-#include "service/nav/imu_simulator.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/dgps_simulator.hpp"
+#include "service/sim/imu_simulator.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -23,16 +23,16 @@ struct Data {
 
 const Data &one_hour_flight() {
     static const Data d = [] {
-        nav::FlightPlan plan;
+        sim::FlightPlan plan;
         plan.lines = 6;
         plan.duration_s = 3600.0;
         plan.line_length_m = (3600.0 - 5 * 70.0) / 6 * plan.speed_mps;
-        const nav::ReferenceTrajectory traj(plan);
-        nav::ImuSimConfig imu = nav::imu_preset("navigation");
-        nav::DgpsSimConfig dgps;
+        const sim::ReferenceTrajectory traj(plan);
+        sim::ImuSimConfig imu = sim::imu_preset("navigation");
+        sim::DgpsSimConfig dgps;
         Data out;
-        out.input.imu = nav::simulate_imu(traj, imu).samples;
-        out.input.dgps = nav::simulate_dgps(traj, dgps).fixes;
+        out.input.imu = sim::simulate_imu(traj, imu).samples;
+        out.input.dgps = sim::simulate_dgps(traj, dgps).fixes;
         return out;
     }();
     return d;

@@ -1,9 +1,9 @@
 // `geotraj pose` and `events` on a one-hour trajectory at 200 Hz (720,000 epochs) in a real
 // SQLite file: opening the stored trajectory (first and last epoch by index look-ups), one
-// pose read around T (client/trajectory_reader.hpp), one exterior orientation, and, for
+// pose read around T (client/trajectory/trajectory_reader.hpp), one exterior orientation, and, for
 // comparison, reading the whole trajectory as a command that loaded it would.
-#include "client/exterior_orientation.hpp"
-#include "client/trajectory_reader.hpp"
+#include "client/trajectory/exterior_orientation.hpp"
+#include "client/trajectory/trajectory_reader.hpp"
 #include "service/nav/time.hpp"
 #include "storage/database.hpp"
 #include "storage/mission_repo.hpp"

@@ -4,8 +4,8 @@
 // below 2 MB, the plots are thinned to at most 4 points per pixel column). Printed as the
 // counters html_bytes and epochs. With GEOTRAJ_REPORT_BENCH_OUT=FILE the report is kept there
 // (to look at).
-#include "client/html_report.hpp"
-#include "client/report_data.hpp"
+#include "client/report/html_report.hpp"
+#include "client/report/report_data.hpp"
 #include "storage/database.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"
@@ -32,10 +32,10 @@ struct HourMission {
     storage::SolutionRow solution;
 
     HourMission() {
-        nav::DgpsSimConfig dgps;
+        sim::DgpsSimConfig dgps;
         dgps.outlier_fraction = 0.01;
         const test::Flight flight =
-            test::simulate_flight(test::survey_plan(3600.0, 6), nav::imu_preset("bias-only"), dgps);
+            test::simulate_flight(test::survey_plan(3600.0, 6), sim::imu_preset("bias-only"), dgps);
         db = std::make_unique<storage::Database>(dir.file("hour.sqlite"));
         const int64_t id = test::store_flight(*db, "hour", "P1", flight);
         test::run_queued_jobs(*db);

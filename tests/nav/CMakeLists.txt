@@ -14,8 +14,5 @@ target_link_libraries(nav_imu_errors_test PRIVATE geotraj_nav)
 geotraj_test(nav_mechanization_test mechanization_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/text_table.cpp)
 target_link_libraries(nav_mechanization_test PRIVATE geotraj_nav)
 
-geotraj_test(nav_simulator_test simulator_test.cpp)
-target_link_libraries(nav_simulator_test PRIVATE geotraj_nav)
-
 geotraj_test(nav_mechanization_flight_test mechanization_flight_test.cpp)
-target_link_libraries(nav_mechanization_flight_test PRIVATE geotraj_nav)
+target_link_libraries(nav_mechanization_flight_test PRIVATE geotraj_nav geotraj_sim)

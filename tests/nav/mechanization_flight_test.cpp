@@ -1,9 +1,9 @@
 // The mechanization on the project's own noise-free simulated survey flight: 10 minutes,
 // two 180-deg turns, 200 Hz, started from the true state. Both schemes are measured; the
 // default must stay below 2 cm, 2 mm/s and 1e-5 rad.
-#include "service/nav/imu_simulator.hpp"
 #include "service/nav/mechanization.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/imu_simulator.hpp"
+#include "service/sim/reference_trajectory.hpp"
 #include "tests/nav/nav_error.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 namespace {
 
 using namespace geotraj::nav;
+using namespace geotraj::sim;
 
 struct MaxError {
     double pos_m = 0.0, vel_mps = 0.0, att_rad = 0.0;

@@ -8,7 +8,7 @@ target_link_libraries(service_recorder_lcm_test PRIVATE geotraj_recorder)
 
 # geotrajd as a child process: end to end, bad input, SIGTERM, kill -9 and restart.
 geotraj_netns_test(service_geotrajd_test geotrajd_test.cpp)
-target_link_libraries(service_geotrajd_test PRIVATE geotraj_storage geotraj_lcmtypes geotraj_client_lcm geotraj_test_scenario
+target_link_libraries(service_geotrajd_test PRIVATE geotraj_storage geotraj_lcmtypes geotraj_client_formats geotraj_test_scenario
                                                     Threads::Threads)
 target_compile_definitions(service_geotrajd_test PRIVATE GEOTRAJD_PATH="$<TARGET_FILE:geotrajd>")
 add_dependencies(service_geotrajd_test geotrajd)
@@ -29,7 +29,7 @@ endfunction()
 # A missing lcm-logplayer fails the tests (liblcm-bin, deploy/install-deps.sh).
 find_program(LCM_LOGPLAYER lcm-logplayer)
 add_executable(service_replay_test replay_test.cpp)
-target_link_libraries(service_replay_test PRIVATE GTest::gtest_main geotraj_storage geotraj_lcmtypes geotraj_client_io
+target_link_libraries(service_replay_test PRIVATE GTest::gtest_main geotraj_storage geotraj_lcmtypes geotraj_client_formats
                                                   Threads::Threads)
 geotraj_target_settings(service_replay_test)
 target_compile_definitions(service_replay_test PRIVATE GEOTRAJD_PATH="$<TARGET_FILE:geotrajd>"

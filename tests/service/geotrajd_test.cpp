@@ -2,7 +2,7 @@
 // End to end with bad input mixed in (status_t counters match what was sent), SIGTERM
 // exits 0, and kill -9 mid-stream followed by a restart loses and duplicates nothing.
 #include "../adjust/scenario.hpp"
-#include "client/flight_log.hpp"
+#include "client/formats/flight_log.hpp"
 #include "geotrajd_fixture.hpp"
 #include "service/adjust/unknowns.hpp"
 #include "service_test_util.hpp"
@@ -246,11 +246,11 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
 }
 
 TEST_F(Geotrajd, ProcessesAReplayedSimulatedFlightAndPublishesEveryChunkAndTheSolution) {
-    nav::ImuSimConfig imu_config = nav::imu_preset("bias-only");
+    sim::ImuSimConfig imu_config = sim::imu_preset("bias-only");
     imu_config.rate_hz = 100.0;
-    nav::FlightPlan plan = test::survey_plan(240.0, 2);
+    sim::FlightPlan plan = test::survey_plan(240.0, 2);
     plan.line_length_m = 3000.0;
-    const test::Flight flight = test::simulate_flight(plan, imu_config, nav::DgpsSimConfig{});
+    const test::Flight flight = test::simulate_flight(plan, imu_config, sim::DgpsSimConfig{});
     std::ofstream(config_path_) << "lcm_url: \"" + kLcmUrl +
                                        "\"\nrecorder:\n  heartbeat_s: 0.2\n"
                                        "engine:\n  arc_length_s: 60\n  sensor_errors: bias\n";
@@ -298,7 +298,7 @@ TEST_F(Geotrajd, ProcessesAReplayedSimulatedFlightAndPublishesEveryChunkAndTheSo
         EXPECT_EQ(chunk.solution_id, solution.solution_id);
         for (size_t k = 0; k < static_cast<size_t>(chunk.n); ++k) {
             const double t = static_cast<double>(chunk.utime[k] - imu_config.t0_utime) * 1e-6;
-            const nav::NavState truth = nav::truth_state(flight.traj, t, imu_config.t0_utime);
+            const nav::NavState truth = sim::truth_state(flight.traj, t, imu_config.t0_utime);
             const nav::Geodetic p{chunk.lat_deg[k] * kRad, chunk.lon_deg[k] * kRad, chunk.height_m[k]};
             const double err = adjust::position_difference_ned(p, truth.pos).norm();
             sum_sq += err * err;

@@ -3,9 +3,9 @@
 // and the accuracy of a stored solution against the simulator's truth (.nav file).
 #pragma once
 
-#include "client/stored_trajectory.hpp"
-#include "client/truth_comparison.hpp"
-#include "client/truth_nav.hpp"
+#include "client/formats/truth_nav.hpp"
+#include "client/trajectory/stored_trajectory.hpp"
+#include "client/trajectory/truth_comparison.hpp"
 #include "daemon_process.hpp"
 #include "storage/database.hpp"
 #include "storage/solution_repo.hpp"

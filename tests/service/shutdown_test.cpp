@@ -34,9 +34,9 @@ int64_t store_closed_mission(const std::filesystem::path &db_path, const std::st
 }
 
 test::Flight ten_minute_flight() {
-    nav::ImuSimConfig imu = nav::imu_preset("navigation");
+    sim::ImuSimConfig imu = sim::imu_preset("navigation");
     imu.rate_hz = 200.0;
-    return test::simulate_flight(test::survey_plan(600.0, 3), imu, nav::DgpsSimConfig{});
+    return test::simulate_flight(test::survey_plan(600.0, 3), imu, sim::DgpsSimConfig{});
 }
 
 class Shutdown : public GeotrajdFixture {

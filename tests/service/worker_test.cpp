@@ -24,11 +24,11 @@ using service_test::TempDir;
 class WorkerJobs : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+        sim::ImuSimConfig imu = sim::imu_preset("bias-only");
         imu.rate_hz = 100.0;
-        nav::FlightPlan plan = test::survey_plan(240.0, 2);
+        sim::FlightPlan plan = test::survey_plan(240.0, 2);
         plan.line_length_m = 3000.0;
-        flight_ = new test::Flight(test::simulate_flight(plan, imu, nav::DgpsSimConfig{}));
+        flight_ = new test::Flight(test::simulate_flight(plan, imu, sim::DgpsSimConfig{}));
     }
     static void TearDownTestSuite() { delete flight_; }
 

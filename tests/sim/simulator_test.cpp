@@ -4,15 +4,15 @@
 // configured, the DGPS fixes have the configured noise, gaps, outliers and lever arm, and
 // everything is reproducible from the seed.
 #include "service/nav/attitude.hpp"
-#include "service/nav/dgps_simulator.hpp"
 #include "service/nav/earth.hpp"
-#include "service/nav/flight_path.hpp"
-#include "service/nav/flight_plan.hpp"
-#include "service/nav/imu_simulator.hpp"
 #include "service/nav/lever_arm.hpp"
-#include "service/nav/quadrature.hpp"
-#include "service/nav/reference_trajectory.hpp"
 #include "service/nav/time.hpp"
+#include "service/sim/dgps_simulator.hpp"
+#include "service/sim/flight_path.hpp"
+#include "service/sim/flight_plan.hpp"
+#include "service/sim/imu_simulator.hpp"
+#include "service/sim/quadrature.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -31,6 +31,7 @@
 namespace {
 
 using namespace geotraj::nav;
+using namespace geotraj::sim;
 constexpr double kPi = std::numbers::pi;
 
 // A plan with a static period, the acceleration run, and turns of both kinds of the given spacing.

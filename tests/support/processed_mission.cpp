@@ -2,7 +2,7 @@
 #include "processed_mission.hpp"
 
 #include "service/nav/attitude.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/reference_trajectory.hpp"
 #include "storage/job_queue.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/sample_writer.hpp"
@@ -11,11 +11,11 @@
 namespace geotraj::test {
 
 Flight short_survey_flight(double duration_s, double imu_rate_hz, double line_length_m, int lines) {
-    nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+    sim::ImuSimConfig imu = sim::imu_preset("bias-only");
     imu.rate_hz = imu_rate_hz;
-    nav::FlightPlan plan = survey_plan(duration_s, lines);
+    sim::FlightPlan plan = survey_plan(duration_s, lines);
     plan.line_length_m = line_length_m;
-    return simulate_flight(plan, imu, nav::DgpsSimConfig{});
+    return simulate_flight(plan, imu, sim::DgpsSimConfig{});
 }
 
 int64_t store_flight(storage::Database &db, const std::string &name, const std::string &source, const Flight &flight,
@@ -82,7 +82,7 @@ int64_t store_truth_solution(storage::Database &db, int64_t mission_id, const Fl
     epochs.reserve(flight.imu.samples.size());
     for (const nav::ImuSample &s : flight.imu.samples) {
         const double t_s = static_cast<double>(s.utime - flight.imu_config.t0_utime) * 1e-6;
-        const nav::NavState truth = nav::truth_state(flight.traj, t_s, flight.imu_config.t0_utime);
+        const nav::NavState truth = sim::truth_state(flight.traj, t_s, flight.imu_config.t0_utime);
         const nav::Euler rpy = nav::quat_to_euler(truth.q_bn);
         storage::TrajectoryEpochRow e;
         e.utime = s.utime;

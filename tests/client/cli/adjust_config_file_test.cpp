@@ -1,5 +1,5 @@
 // YAML settings files: top-level and `engine:` forms, lists, and errors naming the file.
-#include "client/adjust_config_file.hpp"
+#include "client/cli/adjust_config_file.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Finding the database, the mission and the solution a client command works on, in a file
 // made through the worker's own code path (tests/support/processed_mission.hpp).
-#include "client/database_access.hpp"
+#include "client/cli/database_access.hpp"
 
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"

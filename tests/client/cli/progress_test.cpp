@@ -1,6 +1,6 @@
 // The progress bar: its line format, silence when stderr is not a terminal, and drawing with
 // '\r' on a real terminal (a pseudo-terminal).
-#include "client/progress.hpp"
+#include "client/cli/progress.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Times on the command line: GPS seconds of week and UTC ISO 8601 against known instants.
-#include "client/time_arg.hpp"
+#include "client/cli/time_arg.hpp"
 
 #include "service/nav/time.hpp"
 

@@ -1,6 +1,6 @@
 // End-to-end runs of the built `geotraj` executable: the gnss-ins-sim flight dev-southern-ew
 // against its truth, the text summary, and the exit codes and messages of failures.
-#include "client/truth_nav.hpp"
+#include "client/formats/truth_nav.hpp"
 #include "service/nav/earth.hpp"
 #include "tests/support/command_run.hpp"
 #include "tests/support/temp_dir.hpp"

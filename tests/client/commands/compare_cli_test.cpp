@@ -30,7 +30,7 @@ protected:
         const int64_t t0 = flight_->imu_config.t0_utime;
         for (size_t k = 0; k < flight_->imu.samples.size(); k += static_cast<size_t>(stride)) {
             const int64_t u = flight_->imu.samples[k].utime;
-            const nav::NavState x = nav::truth_state(flight_->traj, static_cast<double>(u - t0) * 1e-6, t0);
+            const nav::NavState x = sim::truth_state(flight_->traj, static_cast<double>(u - t0) * 1e-6, t0);
             const nav::Euler e = nav::quat_to_euler(x.q_bn);
             const int64_t shifted = u + shift_us;
             const int64_t week = shifted / (nav::kSecondsPerWeek * nav::kMicrosPerSecond);

@@ -3,9 +3,9 @@
 // against the stored trajectory (SBET and smrmsg through the reader that passes on the
 // reference files), --from/--to/--rate honoured exactly, and every error case with its
 // message and exit code 1.
-#include "client/sbet.hpp"
-#include "client/time_arg.hpp"
-#include "client/trajectory_csv.hpp"
+#include "client/cli/time_arg.hpp"
+#include "client/formats/sbet.hpp"
+#include "client/formats/trajectory_csv.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"
 #include "storage/mission_repo.hpp"
@@ -205,7 +205,7 @@ TEST_F(ExportCli, SbetBodyAccelerationAndRateMatchTheSimulatorTruth) {
     // the simulator's turn-rate ramps the roll acceleration jumps, and the epoch there gets up
     // to h/4 of the jump. Checked apart: epochs within 10 ms of a segment boundary.
     auto near_boundary = [&](double t_s) {
-        for (const nav::FlightSegment &seg : flight_->traj.path().segments) {
+        for (const sim::FlightSegment &seg : flight_->traj.path().segments) {
             if (std::abs(t_s - seg.t0_s) < 0.0101) {
                 return true;
             }
@@ -215,7 +215,7 @@ TEST_F(ExportCli, SbetBodyAccelerationAndRateMatchTheSimulatorTruth) {
     double max_acc = 0.0, max_rate = 0.0, max_acc_err = 0.0, max_rate_err = 0.0, max_rate_err_boundary = 0.0;
     for (std::size_t i = 0; i < sbet.size(); ++i) {
         const double t_s = nav::utime_to_s((*truth_)[i].utime - flight_->imu_config.t0_utime);
-        const nav::TrueState x = flight_->traj.at(t_s);
+        const sim::TrueState x = flight_->traj.at(t_s);
         const Eigen::Vector3d acc_b = x.C_bn.transpose() * x.accel_n;
         const client::SbetRecord &r = sbet[i];
         const Eigen::Vector3d acc(r.acc_x_mps2, r.acc_y_mps2, r.acc_z_mps2);

@@ -1,4 +1,4 @@
-#include "tests/client/headless_chromium.hpp"
+#include "tests/client/commands/headless_chromium.hpp"
 
 #include "tests/support/command_run.hpp"
 

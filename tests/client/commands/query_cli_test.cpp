@@ -3,11 +3,11 @@
 // a processed survey flight, one that failed (no DGPS), a 200 Hz flight with the simulator's
 // truth stored as its solution (its heading crosses +-180 deg), a mission still recording
 // and an aborted one. Values are checked against storage and against the simulator's truth.
-#include "client/time_arg.hpp"
+#include "client/cli/time_arg.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
-#include "service/nav/reference_trajectory.hpp"
 #include "service/nav/time.hpp"
+#include "service/sim/reference_trajectory.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"
 #include "tests/support/command_run.hpp"
@@ -79,23 +79,23 @@ protected:
             // The processed flight: 120 s at 100 Hz, two lines, DGPS with a few outliers.
             // Biases only, as the engine estimates them (sensor_errors: bias): scale factors it does
             // not model would make the errors exceed the std it reports.
-            nav::ImuSimConfig imu = nav::imu_preset("bias-only");
+            sim::ImuSimConfig imu = sim::imu_preset("bias-only");
             imu.rate_hz = 100.0;
             imu.gyro_scale_std = 0.0;
             imu.accel_scale_std = 0.0;
-            nav::FlightPlan plan = test::survey_plan(120.0, 2);
-            nav::DgpsSimConfig dgps;
+            sim::FlightPlan plan = test::survey_plan(120.0, 2);
+            sim::DgpsSimConfig dgps;
             dgps.outlier_fraction = 0.03;
             survey_ = new test::Flight(test::simulate_flight(plan, imu, dgps));
             // The truth flight: 200 Hz, a right turn from heading 90 deg through 180 to 270 deg.
-            nav::ImuSimConfig imu200 = nav::imu_preset("perfect");
+            sim::ImuSimConfig imu200 = sim::imu_preset("perfect");
             imu200.rate_hz = 200.0;
-            nav::FlightPlan wrap;
+            sim::FlightPlan wrap;
             wrap.heading0_rad = 90.0 * kDeg;
             wrap.lines = 2;
             wrap.line_length_m = 2500.0;
             wrap.first_turn_right = true;
-            wrap_ = new test::Flight(test::simulate_flight(wrap, imu200, nav::DgpsSimConfig{}));
+            wrap_ = new test::Flight(test::simulate_flight(wrap, imu200, sim::DgpsSimConfig{}));
 
             storage::Database db(db_path_);
             test::store_flight(db, "survey-1", "AC1", *survey_);
@@ -128,7 +128,7 @@ protected:
     ProcessRun geotraj(const std::string &args) const { return run_geotraj(run_dir_, args + " --db " + db_path_); }
 
     static nav::NavState truth_at(const test::Flight &f, int64_t utime) {
-        return nav::truth_state(f.traj, static_cast<double>(utime - f.imu_config.t0_utime) * 1e-6,
+        return sim::truth_state(f.traj, static_cast<double>(utime - f.imu_config.t0_utime) * 1e-6,
                                 f.imu_config.t0_utime);
     }
 

@@ -8,7 +8,7 @@
 #include "storage/database.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"
-#include "tests/client/headless_chromium.hpp"
+#include "tests/client/commands/headless_chromium.hpp"
 #include "tests/support/command_run.hpp"
 #include "tests/support/processed_mission.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -89,8 +89,9 @@ protected:
         dir_ = new TempDir();
         db_path_ = new std::string(dir_->file("geotraj.sqlite"));
         namespace nav = geotraj::nav;
+        namespace sim = geotraj::sim;
         geotraj::test::Flight flight = geotraj::test::simulate_flight(
-            geotraj::test::survey_plan(240.0, 2), nav::imu_preset("bias-only"), nav::DgpsSimConfig{});
+            geotraj::test::survey_plan(240.0, 2), sim::imu_preset("bias-only"), sim::DgpsSimConfig{});
         // three DGPS fixes 4 m off to the north: the adjustment must reject them
         for (const std::size_t i : kOutlierIndex) {
             nav::Geodetic &p = flight.dgps.fixes.at(i).pos;

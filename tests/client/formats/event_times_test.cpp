@@ -1,7 +1,7 @@
 // The event times file of `geotraj events`: formats, comments, and its errors.
-#include "client/event_times.hpp"
+#include "client/formats/event_times.hpp"
 
-#include "client/time_arg.hpp"
+#include "client/cli/time_arg.hpp"
 #include "service/nav/time.hpp"
 #include "tests/support/temp_dir.hpp"
 

@@ -1,8 +1,8 @@
 // Every malformed input of the text readers stops reading with a message that names the
 // file, the line and what is wrong.
-#include "client/gnss_text.hpp"
-#include "client/imu_text.hpp"
-#include "client/truth_nav.hpp"
+#include "client/formats/gnss_text.hpp"
+#include "client/formats/imu_text.hpp"
+#include "client/formats/truth_nav.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // SBET and smrmsg: the reference files made by other software (../shared/data/sbet, values as
 // PDAL's reader test lists them in its README) read back exactly, and what the writers write
 // reads back bit for bit.
-#include "client/sbet.hpp"
+#include "client/formats/sbet.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <gtest/gtest.h>

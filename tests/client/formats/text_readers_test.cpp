@@ -1,7 +1,7 @@
 // The KF-GINS text readers: round trips through files, comments, blank lines, GPS weeks.
-#include "client/gnss_text.hpp"
-#include "client/imu_text.hpp"
-#include "client/truth_nav.hpp"
+#include "client/formats/gnss_text.hpp"
+#include "client/formats/imu_text.hpp"
+#include "client/formats/truth_nav.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"
 #include "tests/support/temp_dir.hpp"

@@ -1,5 +1,5 @@
 // The trajectory CSV: the exact header, and values that read back to the printed precision.
-#include "client/trajectory_csv.hpp"
+#include "client/formats/trajectory_csv.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"
 #include "tests/support/temp_dir.hpp"

@@ -1,5 +1,5 @@
 // Sensor errors in display units: mGal, deg/h, ppm.
-#include "client/display_units.hpp"
+#include "client/report/display_units.hpp"
 
 #include <gtest/gtest.h>
 

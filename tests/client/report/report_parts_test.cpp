@@ -1,9 +1,9 @@
 // The pieces of `geotraj report`: HTML escaping, nice axis ticks, the SVG plot writer and the
 // M4 thinning of long series (the thinned curve keeps each group's first, lowest, highest and
 // last sample, so its envelope is the envelope of all samples).
-#include "client/html_escape.hpp"
-#include "client/series_thinning.hpp"
-#include "client/svg_plot.hpp"
+#include "client/formats/html_escape.hpp"
+#include "client/report/series_thinning.hpp"
+#include "client/report/svg_plot.hpp"
 
 #include <gtest/gtest.h>
 

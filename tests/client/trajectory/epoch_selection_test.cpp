@@ -1,7 +1,7 @@
 // Thinning the exported epochs: the epoch nearest to each multiple of 1/HZ, and the
 // power-of-two decimation of the map tracks.
-#include "client/body_motion.hpp"
-#include "client/epoch_selection.hpp"
+#include "client/trajectory/body_motion.hpp"
+#include "client/trajectory/epoch_selection.hpp"
 #include "service/nav/attitude.hpp"
 
 #include <gtest/gtest.h>

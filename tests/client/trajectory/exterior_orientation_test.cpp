@@ -1,10 +1,10 @@
 // omega/phi/kappa and the sensor position: the convention on cases worked by hand, and the
 // image axes in ENU built directly from the simulator's truth attitude.
-#include "client/exterior_orientation.hpp"
+#include "client/trajectory/exterior_orientation.hpp"
 
 #include "service/nav/earth.hpp"
-#include "service/nav/flight_plan.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/flight_plan.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -83,16 +83,16 @@ TEST(ExteriorOrientation, AgainstImageAxesBuiltFromTruth) {
     // Along a simulated flight with turns: the image axes in ENU from the truth attitude, the
     // boresight and the image-frame definition, then compared with the columns of
     // Rx(omega) Ry(phi) Rz(kappa) from the function's angles; the position by ECEF.
-    nav::FlightPlan plan;
+    sim::FlightPlan plan;
     plan.lines = 2;
     plan.line_length_m = 2000.0;
-    const nav::ReferenceTrajectory traj(plan);
+    const sim::ReferenceTrajectory traj(plan);
     SensorMount mount;
     mount.lever_arm_b_m = {0.35, -0.20, 1.10};
     mount.boresight = {0.8 * kDeg, -0.5 * kDeg, 1.5 * kDeg};
     const Eigen::Matrix3d C_sb = rz(1.5 * kDeg) * ry(-0.5 * kDeg) * rx(0.8 * kDeg);
     for (double t = 0.0; t < traj.end_s(); t += 3.7) {
-        const nav::TrueState s = traj.at(t);
+        const sim::TrueState s = traj.at(t);
         const ExteriorOrientation eo = exterior_orientation(s.pos, s.q_bn, mount);
         // position: x_e = x_e(imu) + C_n^e C_b^n l
         const Eigen::Vector3d x_e =

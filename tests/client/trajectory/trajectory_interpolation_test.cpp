@@ -1,10 +1,10 @@
 // Interpolation of a stored trajectory against the simulator's exact truth at instants
 // between the 200 Hz epochs, including a turn whose heading crosses +-180 deg.
-#include "client/trajectory_interpolation.hpp"
+#include "client/trajectory/trajectory_interpolation.hpp"
 
 #include "service/nav/attitude.hpp"
-#include "service/nav/flight_plan.hpp"
-#include "service/nav/reference_trajectory.hpp"
+#include "service/sim/flight_plan.hpp"
+#include "service/sim/reference_trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,9 +19,9 @@ constexpr double kRate = 200.0;
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 // Two lines joined by a right turn from heading 90 deg through 180 deg to 270 (= -90) deg.
-nav::FlightPlan wrap_plan() {
-    nav::FlightPlan plan;
-    plan.heading0_rad = 90.0 * nav::kDegToRad;
+sim::FlightPlan wrap_plan() {
+    sim::FlightPlan plan;
+    plan.heading0_rad = 90.0 * sim::kDegToRad;
     plan.lines = 2;
     plan.line_length_m = 2500.0;
     plan.first_turn_right = true;
@@ -69,10 +69,10 @@ protected:
         const int n = static_cast<int>(traj_.end_s() * kRate);
         epochs_.reserve(static_cast<size_t>(n) + 1);
         for (int i = 0; i <= n; ++i) {
-            epochs_.push_back(epoch_of(nav::truth_state(traj_, i / kRate, kT0), 1.0 + i / 1000.0));
+            epochs_.push_back(epoch_of(sim::truth_state(traj_, i / kRate, kT0), 1.0 + i / 1000.0));
         }
     }
-    nav::ReferenceTrajectory traj_{wrap_plan()};
+    sim::ReferenceTrajectory traj_{wrap_plan()};
     std::vector<storage::TrajectoryEpochRow> epochs_;
 };
 
@@ -82,7 +82,7 @@ TEST_F(TrajectoryInterpolation, MatchesTruthBetweenTheEpochs) {
     for (size_t i = 0; i + 1 < epochs_.size(); i += 37) {
         for (const double frac : {0.5, 0.13, 0.87}) {
             const double t_s = (static_cast<double>(i) + frac) / kRate;
-            const nav::NavState truth = nav::truth_state(traj_, t_s, kT0);
+            const nav::NavState truth = sim::truth_state(traj_, t_s, kT0);
             const std::optional<InterpolatedPose> p = interpolate(epochs_, truth.utime);
             ASSERT_TRUE(p) << "t = " << t_s;
             EXPECT_EQ(p->utime, truth.utime);
@@ -112,7 +112,7 @@ TEST_F(TrajectoryInterpolation, HeadingAcrossPlusMinus180) {
     ASSERT_GT(k, 0U) << "the flight's heading does not cross 180 deg";
     for (const double frac : {0.25, 0.5, 0.75}) {
         const double t_s = (static_cast<double>(k) + frac) / kRate;
-        const nav::NavState truth = nav::truth_state(traj_, t_s, kT0);
+        const nav::NavState truth = sim::truth_state(traj_, t_s, kT0);
         const std::optional<InterpolatedPose> p = interpolate(epochs_, truth.utime);
         ASSERT_TRUE(p);
         const Errors e = errors_against_truth(*p, truth);
@@ -159,7 +159,7 @@ TEST_F(TrajectoryInterpolation, AcrossAGapOfMissingEpochs) {
         }
     }
     const double t_s = (static_cast<double>(from + to) / 2.0) / kRate;
-    const nav::NavState truth = nav::truth_state(traj_, t_s, kT0);
+    const nav::NavState truth = sim::truth_state(traj_, t_s, kT0);
     const std::optional<InterpolatedPose> p = interpolate(gappy, truth.utime);
     ASSERT_TRUE(p);
     const Errors e = errors_against_truth(*p, truth);

@@ -1,9 +1,9 @@
 // Poses read around an instant from a stored solution in a real SQLite file: the same as
 // interpolating the whole trajectory, across a gap, at the ends, and without the epochs of
 // another solution.
-#include "client/trajectory_reader.hpp"
+#include "client/trajectory/trajectory_reader.hpp"
 
-#include "client/trajectory_interpolation.hpp"
+#include "client/trajectory/trajectory_interpolation.hpp"
 #include "service/nav/time.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"

@@ -1,6 +1,6 @@
 // The comparison against truth: interpolation between solution epochs, known offsets, the
 // yaw wrap at +-180 deg, and the solution's time span.
-#include "client/truth_comparison.hpp"
+#include "client/trajectory/truth_comparison.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
 

@@ -1,0 +1,24 @@
+# The files geotraj reads and writes: KF-GINS IMU and GNSS text, truth .nav, event times,
+# trajectory and events CSV, SBET/smrmsg, GeoJSON/KML, pose JSON, flights as LCM log files.
+# May use: client/trajectory, client/cli, storage, service/nav, service/adjust, lcmtypes.
+add_library(geotraj_client_formats
+    event_times.cpp
+    events_csv.cpp
+    flight_log.cpp
+    gnss_text.cpp
+    html_escape.cpp
+    imu_text.cpp
+    lcm_log_writer.cpp
+    numeric_text.cpp
+    pose_json.cpp
+    sbet.cpp
+    track_files.cpp
+    trajectory_csv.cpp
+    trajectory_records.cpp
+    truth_nav.cpp
+)
+target_include_directories(geotraj_client_formats PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(geotraj_client_formats
+    PUBLIC geotraj_client_trajectory geotraj_client_cli geotraj_nav geotraj_lcmtypes nlohmann_json::nlohmann_json
+)
+geotraj_target_settings(geotraj_client_formats)
