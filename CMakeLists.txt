@@ -32,6 +32,7 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PROJ 9 REQUIRED CONFIG) # map frames of the client (client/trajectory/map_frame.hpp)
 
 # LCM: Debian ships lcm.pc (which needs glib-2.0 to resolve) but no CMake config.
 find_package(PkgConfig)

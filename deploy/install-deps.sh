@@ -10,6 +10,8 @@ packages=(
     # libraries
     liblcm-dev liblcm-bin libglib2.0-dev libeigen3-dev libsqlite3-dev sqlite3
     libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+    # map frames: PROJ and its data (proj.db, the EGM96 geoid grid egm96_15.gtx)
+    libproj-dev proj-data
     # tests and benchmarks
     libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev
     # LCM tests run in their own network namespace

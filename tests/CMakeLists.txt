@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# GeographicLib: the independent implementation the geodesy is tested against (Debian has no
+# CMake config for it).
+find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
+find_path(GEOGRAPHICLIB_INCLUDE_DIR NAMES GeographicLib/Geocentric.hpp REQUIRED)
+
 # Unpacked reference data (../shared/data) is found through this path.
 set(GEOTRAJ_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "geotraj shared reference data")
 

@@ -17,6 +17,7 @@ add_executable(geotraj
     cmd_process.cpp
     cmd_status.cpp
     cmd_compare.cpp
+    map_frame_option.cpp
 )
 target_link_libraries(geotraj PRIVATE
     geotraj_client_report geotraj_client_formats geotraj_client_trajectory geotraj_client_cli

@@ -3,9 +3,14 @@
 // arm applied and its omega/phi/kappa and roll/pitch/yaw with the boresight applied
 // (client/trajectory/exterior_orientation.hpp), as CSV (client/formats/events_csv.hpp) on stdout or into --out.
 // An event outside the solution fails the command naming its line.
+// --crs: positions and omega/phi/kappa in the grid frame of a projected CRS (kappa from grid
+// north), in the grid layout or, with --layout photogrammetry, the layout image-orientation
+// imports take; --height: heights in that system. With --out, the CRS's WKT goes to a .prj
+// file beside the CSV.
 #include "client/cli/database_access.hpp"
 #include "client/cli/output_file.hpp"
 #include "client/commands/command.hpp"
+#include "client/commands/map_frame_option.hpp"
 #include "client/formats/event_times.hpp"
 #include "client/formats/events_csv.hpp"
 #include "client/trajectory/exterior_orientation.hpp"
@@ -14,6 +19,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -38,6 +44,8 @@ struct EventsOptions {
     std::vector<double> boresight_deg;
     std::optional<int64_t> solution_id;
     std::string out_path;
+    MapFrameSpec map;
+    std::string layout = "full";
 };
 
 SensorMount mount_of(const EventsOptions &o) {
@@ -62,6 +70,19 @@ SensorMount mount_of(const EventsOptions &o) {
 
 int run_events(const EventsOptions &o) {
     const SensorMount mount = mount_of(o);
+    if (o.layout != "full" && o.layout != "photogrammetry") {
+        throw std::runtime_error("unknown --layout '" + o.layout + "': use full or photogrammetry");
+    }
+    const std::optional<MapFrame> frame = map_frame_of(o.map);
+    const bool grid = frame && frame->projected();
+    if (o.layout == "photogrammetry" && !grid) {
+        throw std::runtime_error("--layout photogrammetry needs --crs: image orientations go in a projected CRS");
+    }
+    if (frame && !o.out_path.empty() &&
+        std::filesystem::weakly_canonical(prj_path_for(o.out_path)) == std::filesystem::weakly_canonical(o.out_path)) {
+        throw std::runtime_error("the .prj file of the CRS would overwrite " + o.out_path +
+                                 ": give the CSV another extension");
+    }
     const std::vector<EventTime> events = read_event_times(o.times_path, o.gps_week);
     const std::unique_ptr<storage::Database> db = open_database(o.db);
     const storage::MissionRow mission = find_mission(*db, o.mission);
@@ -69,7 +90,10 @@ int run_events(const EventsOptions &o) {
     TrajectoryReader trajectory(*db, solution, mission.name);
 
     std::ostringstream csv;
-    csv << kEventsCsvHeader << "\n";
+    csv << (!grid                          ? kEventsCsvHeader
+            : o.layout == "photogrammetry" ? kEventsPhotogrammetryCsvHeader
+                                           : kEventsGridCsvHeader)
+        << "\n";
     int number = 0;
     for (const EventTime &e : events) {
         ++number;
@@ -80,7 +104,23 @@ int run_events(const EventsOptions &o) {
             throw std::runtime_error(o.times_path + " line " + std::to_string(e.line) + ": " + ex.what());
         }
         const ExteriorOrientation eo = exterior_orientation(pose.pos, pose.q_bn, mount);
-        csv << events_csv_row(number, e, pose, eo) << "\n";
+        if (!frame) {
+            csv << events_csv_row(number, e, pose, eo, eo.pos.h_m) << "\n";
+            continue;
+        }
+        MapPoint map;
+        try {
+            map = frame->to_map(eo.pos);
+        } catch (const std::runtime_error &ex) {
+            throw std::runtime_error(o.times_path + " line " + std::to_string(e.line) + ": " + ex.what());
+        }
+        if (!grid) {
+            csv << events_csv_row(number, e, pose, eo, map.height_m) << "\n";
+        } else if (o.layout == "photogrammetry") {
+            csv << events_photogrammetry_csv_row(number, e, grid_event(pose, eo, mount, map)) << "\n";
+        } else {
+            csv << events_grid_csv_row(number, e, eo, grid_event(pose, eo, mount, map)) << "\n";
+        }
     }
     if (o.out_path.empty()) {
         std::cout << csv.str();
@@ -93,7 +133,11 @@ int run_events(const EventsOptions &o) {
     out.check();
     out.commit();
     std::cout << number << " events of mission " << mission.name << " (solution " << solution.id << ") written to "
-              << o.out_path << "\n";
+              << o.out_path;
+    if (frame) {
+        std::cout << " in " << frame->name() << ", WKT in " << write_prj(*frame, o.out_path);
+    }
+    std::cout << "\n";
     return 0;
 }
 
@@ -118,6 +162,13 @@ Command add_events_command(CLI::App &app) {
         ->expected(3);
     sub->add_option("--solution", o->solution_id, "Solution id (default: the newest good one)");
     sub->add_option("--out", o->out_path, "Write the CSV to this file (default: stdout)");
+    add_map_frame_options(*sub, o->map);
+    sub->add_option("--layout", o->layout,
+                    "With --crs: full (every column) or photogrammetry (label,X,Y,Z,omega,phi,kappa and their std)");
+    sub->footer("omega/phi/kappa: R = Rx(omega) Ry(phi) Rz(kappa) rotates the image frame (x forward, y left, z up) "
+                "into local ENU at the sensor, or with --crs into the grid frame (x easting, y northing, z up): "
+                "kappa then refers to grid north. A times-file line may carry a label after the time (an image "
+                "name), used by the grid layouts.");
     add_database_options(*sub, o->db);
     return {sub, [o] { return run_events(*o); }};
 }

@@ -4,17 +4,21 @@
 //   sbet     SBET (sbet.hpp), and beside it the smrmsg file of its std at FILE with the
 //            extension replaced by .smrmsg (or --smrmsg FILE)
 //   geojson  the ground track, a LineString Feature (RFC 7946), thinned (--max-points)
-//   kml      the same as a KML Placemark
+//   kml      the same as a KML Placemark, altitudes above mean sea level (EGM96)
 // --from / --to (inclusive) limit the time range: GPS seconds of week (in --gps-week, else the
 // week the solution starts) or UTC ISO-8601. --rate HZ keeps the stored epochs nearest to
 // multiples of 1/HZ (epoch_selection.hpp). The trajectory is streamed from the database
 // (SolutionRepo::epochs_cursor) with one epoch of look-ahead; only the map formats keep
 // points, at most 2 * --max-points of them.
+// --crs / --height (csv only): easting, northing and heights in the user's map frame
+// (client/trajectory/map_frame.hpp), the CRS's WKT in a .prj file beside the CSV. SBET,
+// GeoJSON and KML are geographic by their definitions and refuse them.
 #include "client/cli/database_access.hpp"
 #include "client/cli/output_file.hpp"
 #include "client/cli/progress.hpp"
 #include "client/cli/time_arg.hpp"
 #include "client/commands/command.hpp"
+#include "client/commands/map_frame_option.hpp"
 #include "client/formats/sbet.hpp"
 #include "client/formats/track_files.hpp"
 #include "client/formats/trajectory_csv.hpp"
@@ -54,6 +58,7 @@ struct ExportOptions {
     std::string smrmsg_path;
     std::size_t max_points = 2000;
     bool json = false;
+    MapFrameSpec map;
 };
 
 Format parse_format(const std::string &name) {
@@ -101,17 +106,25 @@ public:
 
 class CsvSink : public EpochSink {
 public:
-    explicit CsvSink(const std::string &path) : out_(path) {
-        std::fprintf(out_.get(), "%.*s\n", static_cast<int>(kTrajectoryCsvHeader.size()), kTrajectoryCsvHeader.data());
+    // `frame`: the map frame of the positions, or null for WGS84 latitude, longitude, height.
+    CsvSink(const std::string &path, const MapFrame *frame) : out_(path), frame_(frame) {
+        const std::string_view header =
+            frame != nullptr && frame->projected() ? kTrajectoryMapCsvHeader : kTrajectoryCsvHeader;
+        std::fprintf(out_.get(), "%.*s\n", static_cast<int>(header.size()), header.data());
     }
     void write(const storage::TrajectoryEpochRow *, const storage::TrajectoryEpochRow &cur,
                const storage::TrajectoryEpochRow *) override {
-        std::fprintf(out_.get(), "%s\n", trajectory_csv_row(to_trajectory_epoch(cur)).c_str());
+        const adjust::TrajectoryEpoch epoch = to_trajectory_epoch(cur);
+        const std::string row =
+            frame_ == nullptr ? trajectory_csv_row(epoch)
+                              : trajectory_map_csv_row(epoch, frame_->to_map(epoch.state.pos), frame_->projected());
+        std::fprintf(out_.get(), "%s\n", row.c_str());
     }
     void commit(const TrackInfo &) override { out_.commit(); }
 
 private:
     OutputFile out_;
+    const MapFrame *frame_;
 };
 
 class SbetSink : public EpochSink {
@@ -139,10 +152,14 @@ public:
     TrackSink(std::string path, Format format, std::size_t max_points)
         : path_(std::move(path)), format_(format), thinner_(max_points) {
         OutputFile probe(path_); // an unwritable output fails before the trajectory is read
+        if (format_ == Format::Kml) {
+            egm96_.emplace(MapFrameSpec{"", "egm96"}); // KML altitudes are above mean sea level
+        }
     }
     void write(const storage::TrajectoryEpochRow *, const storage::TrajectoryEpochRow &cur,
                const storage::TrajectoryEpochRow *) override {
-        thinner_.add({cur.utime, cur.lat_rad, cur.lon_rad, cur.h_m});
+        const double h_m = egm96_ ? egm96_->to_map(nav::Geodetic{cur.lat_rad, cur.lon_rad, cur.h_m}).height_m : cur.h_m;
+        thinner_.add({cur.utime, cur.lat_rad, cur.lon_rad, h_m});
     }
     void commit(const TrackInfo &info) override {
         if (format_ == Format::Geojson) {
@@ -157,12 +174,26 @@ private:
     std::string path_;
     Format format_;
     TrackThinner<TrackPoint> thinner_;
+    std::optional<MapFrame> egm96_;
 };
 
 int run_export(const ExportOptions &o) {
     const Format format = parse_format(o.format);
     if (!o.smrmsg_path.empty() && format != Format::Sbet) {
         throw std::runtime_error("--smrmsg goes with --format sbet only");
+    }
+    const std::optional<MapFrame> frame = map_frame_of(o.map);
+    if (frame && format != Format::Csv) {
+        throw std::runtime_error(
+            std::string("--crs and --height go with --format csv only: ") +
+            (format == Format::Sbet      ? "SBET is geographic by definition (latitude, longitude, ellipsoidal height)"
+             : format == Format::Geojson ? "GeoJSON is WGS84 longitude, latitude and ellipsoidal height (RFC 7946)"
+                                         : "KML is WGS84 longitude, latitude and EGM96 height (OGC KML 2.2)"));
+    }
+    if (frame &&
+        std::filesystem::weakly_canonical(prj_path_for(o.out_path)) == std::filesystem::weakly_canonical(o.out_path)) {
+        throw std::runtime_error("the .prj file of the CRS would overwrite " + o.out_path +
+                                 ": give the CSV another extension");
     }
     const std::unique_ptr<storage::Database> db = open_database(o.db);
     const storage::MissionRow mission = find_mission(*db, o.mission);
@@ -199,7 +230,7 @@ int run_export(const ExportOptions &o) {
     std::unique_ptr<EpochSink> sink;
     switch (format) {
     case Format::Csv:
-        sink = std::make_unique<CsvSink>(o.out_path);
+        sink = std::make_unique<CsvSink>(o.out_path, frame ? &*frame : nullptr);
         break;
     case Format::Sbet:
         smrmsg_path = o.smrmsg_path.empty() ? std::filesystem::path(o.out_path).replace_extension(".smrmsg").string()
@@ -275,6 +306,7 @@ int run_export(const ExportOptions &o) {
     }
     const TrackInfo info{mission.name, solution.id, first_written, last_written, span->count};
     sink->commit(info);
+    const std::string prj_path = frame ? write_prj(*frame, o.out_path) : "";
 
     if (o.json) {
         nlohmann::json j = {{"mission", mission.name},
@@ -288,14 +320,19 @@ int run_export(const ExportOptions &o) {
         if (format == Format::Sbet) {
             j["smrmsg"] = smrmsg_path;
         }
+        if (frame) {
+            j["crs"] = frame->name();
+            j["prj"] = prj_path;
+        }
         if (const auto *track = dynamic_cast<const TrackSink *>(sink.get())) {
             j["points"] = track->points();
         }
         std::printf("%s\n", j.dump(2).c_str());
     } else {
-        std::printf("%s: %" PRId64 " of %" PRId64 " epochs from %s to %s -> %s%s\n", which.c_str(), written,
+        std::printf("%s: %" PRId64 " of %" PRId64 " epochs from %s to %s -> %s%s%s\n", which.c_str(), written,
                     span->count, describe_time(first_written).c_str(), describe_time(last_written).c_str(),
-                    o.out_path.c_str(), smrmsg_path.empty() ? "" : (" and " + smrmsg_path).c_str());
+                    o.out_path.c_str(), smrmsg_path.empty() ? "" : (" and " + smrmsg_path).c_str(),
+                    frame ? (" in " + frame->name() + ", WKT in " + prj_path).c_str() : "");
     }
     return 0;
 }
@@ -321,14 +358,21 @@ Command add_export_command(CLI::App &app) {
     sub->add_option("--max-points", o->max_points, "geojson/kml without --rate: at most this many points (+ the last)")
         ->check(CLI::Range(2, 10'000'000));
     sub->add_flag("--json", o->json, "Print the summary as JSON");
+    add_map_frame_options(*sub, o->map);
     sub->footer(
-        "csv: the columns of `geotraj adjust --out`.\n"
-        "sbet: 17 little-endian float64 per epoch: GPS seconds of week (of the first epoch's week), lat, lon (rad), "
+        "csv: the columns of `geotraj adjust --out`. With --crs: easting_m, northing_m, height_m in place of "
+        "lat_deg, lon_deg, height_m, and grid_convergence_deg (bearing of grid north clockwise from true north), "
+        "scale_factor at the end; velocities, attitude and std stay NED and true north. With --height: height_m "
+        "in that height system. The CRS's WKT goes to a .prj file beside the CSV.\n"
+        "sbet: geographic by definition (no --crs, --height); 17 little-endian float64 per epoch: GPS seconds of week "
+        "(of the first epoch's week), lat, lon (rad), "
         "ellipsoidal height (m), velocity North, East, Down (m/s; the wander-angle frame's x, y, z with wander 0), "
         "roll, pitch, heading (rad), wander angle 0, body x/y/z acceleration (m/s^2, C_n^b dv^n/dt) and angular "
         "rate w_nb^b (rad/s), both from central differences of the stored epochs. Beside it the smrmsg file: time, "
         "N/E/D position std (m), N/E/D velocity std (m/s), roll/pitch/heading std in arc-minutes.\n"
-        "geojson, kml: the ground track; without --rate every 2^k-th epoch (the smallest k giving at most "
+        "geojson, kml: the ground track, heights ellipsoidal in GeoJSON (RFC 7946) and EGM96 in KML (its "
+        "altitudeMode absolute is above mean sea level); without --rate every 2^k-th epoch (the smallest k giving at "
+        "most "
         "--max-points) plus the last.\n"
         "--rate HZ: the stored epoch nearest to each multiple of 1/HZ s of GPS time (within half a period).");
     return {sub, [o] { return run_export(*o); }};

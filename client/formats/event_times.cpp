@@ -42,10 +42,16 @@ std::vector<EventTime> parse_event_times(std::string_view text, std::optional<in
         }
         EventTime e;
         e.line = line_no;
-        e.text = std::string(line);
-        e.gps_sow = is_gps_sow_text(line);
+        // The time, then optionally the event's label after spaces or tabs.
+        const size_t gap = line.find_first_of(" \t");
+        const std::string_view time_text = line.substr(0, gap);
+        if (gap != std::string_view::npos) {
+            e.label = std::string(trim(line.substr(gap)));
+        }
+        e.text = std::string(time_text);
+        e.gps_sow = is_gps_sow_text(time_text);
         try {
-            e.utime = parse_time_arg(line, gps_week);
+            e.utime = parse_time_arg(time_text, gps_week);
         } catch (const std::exception &ex) {
             throw std::runtime_error(name + " line " + std::to_string(line_no) + ": " + ex.what());
         }

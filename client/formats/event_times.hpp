@@ -4,12 +4,15 @@
 // Format: UTF-8/ASCII text, one time per line, in file order (need not be sorted):
 //   - GPS seconds of week, e.g. `345612.250` (needs --gps-week), or
 //   - UTC in ISO 8601, e.g. `2026-01-05T12:34:56.250Z` (see client/cli/time_arg.hpp);
+//   - optionally, after spaces or tabs, the event's label (e.g. the image file name) to the
+//     end of the line or a `#`: `345612.250  IMG_0412.JPG`;
 //   - `#` starts a comment to the end of the line; blank lines and leading or trailing
 //     spaces and tabs are ignored. Windows line ends (CR LF) are accepted.
 // Example:
 //   # block 7, strip 2
 //   345612.250
 //   345614.750   # second exposure
+//   345617.250   IMG_0413.JPG
 #pragma once
 
 #include <cstdint>
@@ -23,6 +26,7 @@ namespace geotraj::client {
 struct EventTime {
     int line = 0;         // 1-based line of the file
     std::string text;     // the time as written
+    std::string label;    // the label after the time, empty without one
     int64_t utime = 0;    // µs, GPS time scale
     bool gps_sow = false; // written as GPS seconds of week (not ISO UTC)
 };

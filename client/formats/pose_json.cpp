@@ -52,4 +52,32 @@ std::string format_pose(const InterpolatedPose &p) {
     return buf;
 }
 
+nlohmann::ordered_json map_pose_json(const MapPoint &map, bool projected, const std::string &crs_name) {
+    nlohmann::ordered_json j;
+    j["crs"] = crs_name;
+    if (projected) {
+        j["easting_m"] = map.easting_m;
+        j["northing_m"] = map.northing_m;
+    }
+    j["height_m"] = map.height_m;
+    if (projected) {
+        j["grid_convergence_deg"] = map.convergence_rad * kRadToDeg;
+        j["scale_factor"] = map.scale_factor;
+    }
+    return j;
+}
+
+std::string format_map_pose(const MapPoint &map, bool projected, const std::string &crs_name) {
+    char buf[512];
+    if (projected) {
+        std::snprintf(buf, sizeof buf,
+                      "grid:      E %.4f m, N %.4f m, H %.4f m (%s); convergence %.9f deg, scale %.10f\n",
+                      map.easting_m, map.northing_m, map.height_m, crs_name.c_str(), map.convergence_rad * kRadToDeg,
+                      map.scale_factor);
+    } else {
+        std::snprintf(buf, sizeof buf, "height:    %.4f m (%s)\n", map.height_m, crs_name.c_str());
+    }
+    return buf;
+}
+
 } // namespace geotraj::client

@@ -11,7 +11,7 @@ struct TrackPoint {
     int64_t utime = 0;
     double lat_rad = 0.0;
     double lon_rad = 0.0;
-    double h_m = 0.0; // ellipsoidal
+    double h_m = 0.0; // ellipsoidal for GeoJSON, EGM96 (above mean sea level) for KML
 };
 
 struct TrackInfo {
@@ -30,9 +30,9 @@ struct TrackInfo {
 void write_geojson_track(const std::string &path, const TrackInfo &info, const std::vector<TrackPoint> &points);
 
 // A KML document with one Placemark (name = mission, description = solution and time range)
-// holding a LineString of lon,lat,alt (degrees, m) with altitudeMode absolute. KML's altitude
-// is above mean sea level; the height written is ellipsoidal, so in Google Earth the track
-// floats by the geoid undulation (tens of metres) — good enough for a look at the map.
+// holding a LineString of lon,lat,alt (degrees, m) with altitudeMode absolute, whose altitude
+// is above mean sea level (OGC 07-147r2, altitudeMode): the points' h_m must be EGM96 heights
+// (client/trajectory/map_frame.hpp), the geoid Google Earth draws the terrain on.
 void write_kml_track(const std::string &path, const TrackInfo &info, const std::vector<TrackPoint> &points);
 
 } // namespace geotraj::client

@@ -23,7 +23,10 @@ struct FileCloser {
 
 } // namespace
 
-std::string trajectory_csv_row(const adjust::TrajectoryEpoch &epoch) {
+namespace {
+
+// The row with its position columns given as text.
+std::string csv_row(const adjust::TrajectoryEpoch &epoch, const char *position, const char *tail) {
     const nav::NavState &x = epoch.state;
     const int64_t week = nav::gps_week_of(x.utime);
     const int64_t sow_us = x.utime - week * nav::kMicrosPerWeek; // exact, no rounding through seconds
@@ -33,17 +36,39 @@ std::string trajectory_csv_row(const adjust::TrajectoryEpoch &epoch) {
         yaw_deg += 360.0;
     }
     const Eigen::Vector3d std_rpy_deg = epoch.std_rpy_rad * kRadToDeg;
-    char buf[512];
-    const int n = std::snprintf(
-        buf, sizeof buf,
-        "%" PRId64 ",%" PRId64 ",%" PRId64 ".%06" PRId64
-        ",%.10f,%.10f,%.4f,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g",
-        x.utime, week, sow_us / nav::kMicrosPerSecond, sow_us % nav::kMicrosPerSecond, x.pos.lat_rad * kRadToDeg,
-        x.pos.lon_rad * kRadToDeg, x.pos.h_m, x.vel_n.x(), x.vel_n.y(), x.vel_n.z(), e.roll_rad * kRadToDeg,
-        e.pitch_rad * kRadToDeg, yaw_deg, epoch.std_pos_ned_m.x(), epoch.std_pos_ned_m.y(), epoch.std_pos_ned_m.z(),
-        epoch.std_vel_ned_mps.x(), epoch.std_vel_ned_mps.y(), epoch.std_vel_ned_mps.z(), std_rpy_deg.x(),
-        std_rpy_deg.y(), std_rpy_deg.z());
-    return std::string(buf, static_cast<std::size_t>(std::max(n, 0)));
+    char buf[640];
+    const int n = std::snprintf(buf, sizeof buf,
+                                "%" PRId64 ",%" PRId64 ",%" PRId64 ".%06" PRId64
+                                ",%s,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g%s",
+                                x.utime, week, sow_us / nav::kMicrosPerSecond, sow_us % nav::kMicrosPerSecond, position,
+                                x.vel_n.x(), x.vel_n.y(), x.vel_n.z(), e.roll_rad * kRadToDeg, e.pitch_rad * kRadToDeg,
+                                yaw_deg, epoch.std_pos_ned_m.x(), epoch.std_pos_ned_m.y(), epoch.std_pos_ned_m.z(),
+                                epoch.std_vel_ned_mps.x(), epoch.std_vel_ned_mps.y(), epoch.std_vel_ned_mps.z(),
+                                std_rpy_deg.x(), std_rpy_deg.y(), std_rpy_deg.z(), tail);
+    return std::string(buf, static_cast<std::size_t>(std::clamp(n, 0, static_cast<int>(sizeof buf) - 1)));
+}
+
+} // namespace
+
+std::string trajectory_csv_row(const adjust::TrajectoryEpoch &epoch) {
+    const nav::Geodetic &p = epoch.state.pos;
+    char position[96];
+    std::snprintf(position, sizeof position, "%.10f,%.10f,%.4f", p.lat_rad * kRadToDeg, p.lon_rad * kRadToDeg, p.h_m);
+    return csv_row(epoch, position, "");
+}
+
+std::string trajectory_map_csv_row(const adjust::TrajectoryEpoch &epoch, const MapPoint &map, bool projected) {
+    const nav::Geodetic &p = epoch.state.pos;
+    char position[96];
+    char tail[64] = "";
+    if (projected) {
+        std::snprintf(position, sizeof position, "%.4f,%.4f,%.4f", map.easting_m, map.northing_m, map.height_m);
+        std::snprintf(tail, sizeof tail, ",%.9f,%.10f", map.convergence_rad * kRadToDeg, map.scale_factor);
+    } else {
+        std::snprintf(position, sizeof position, "%.10f,%.10f,%.4f", p.lat_rad * kRadToDeg, p.lon_rad * kRadToDeg,
+                      map.height_m);
+    }
+    return csv_row(epoch, position, tail);
 }
 
 void write_trajectory_csv(const std::string &path, const std::vector<adjust::TrajectoryEpoch> &trajectory) {

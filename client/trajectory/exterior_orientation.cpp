@@ -1,5 +1,6 @@
 #include "client/trajectory/exterior_orientation.hpp"
 
+#include "client/trajectory/map_frame.hpp"
 #include "service/nav/lever_arm.hpp"
 
 #include <algorithm>
@@ -48,6 +49,37 @@ ExteriorOrientation exterior_orientation(const nav::Geodetic &imu_pos, const Eig
     eo.R_im = ned_to_enu() * C_sn * image_to_mount();
     eo.opk = matrix_to_opk(eo.R_im);
     return eo;
+}
+
+OmegaPhiKappa grid_opk(const ExteriorOrientation &eo, double convergence_rad) {
+    return matrix_to_opk(enu_to_grid(convergence_rad) * eo.R_im);
+}
+
+Eigen::Vector3d opk_std_rad(const Eigen::Quaterniond &q_bn, const Eigen::Vector3d &std_rpy_rad,
+                            const SensorMount &mount, double convergence_rad) {
+    const Eigen::Matrix3d C_sb = nav::euler_to_dcm(mount.boresight);
+    const Eigen::Matrix3d C_gn = enu_to_grid(convergence_rad) * ned_to_enu();
+    const auto opk_of = [&](const nav::Euler &rpy) {
+        const OmegaPhiKappa o = matrix_to_opk(C_gn * nav::euler_to_dcm(rpy) * C_sb * image_to_mount());
+        return Eigen::Vector3d(o.omega_rad, o.phi_rad, o.kappa_rad);
+    };
+    const nav::Euler rpy = nav::quat_to_euler(q_bn);
+    constexpr double kStep = 1e-6; // rad; the angles are smooth away from phi = +-90 deg
+    Eigen::Matrix3d J;
+    for (int k = 0; k < 3; ++k) {
+        nav::Euler plus = rpy, minus = rpy;
+        double *p = k == 0 ? &plus.roll_rad : k == 1 ? &plus.pitch_rad : &plus.yaw_rad;
+        double *m = k == 0 ? &minus.roll_rad : k == 1 ? &minus.pitch_rad : &minus.yaw_rad;
+        *p += kStep;
+        *m -= kStep;
+        Eigen::Vector3d d = opk_of(plus) - opk_of(minus);
+        for (int i = 0; i < 3; ++i) {
+            d[i] = nav::wrap_pi(d[i]); // kappa and omega may cross +-180 deg between the two
+        }
+        J.col(k) = d / (2.0 * kStep);
+    }
+    const Eigen::Matrix3d Sigma = J * std_rpy_rad.cwiseAbs2().asDiagonal() * J.transpose();
+    return Sigma.diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
 } // namespace geotraj::client

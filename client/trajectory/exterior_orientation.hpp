@@ -28,6 +28,12 @@
 // Level flight towards north with zero boresight gives omega = phi = 0, kappa = 90 deg; towards
 // east kappa = 0: kappa = 90 deg - yaw for a level aircraft.
 // The sensor's roll, pitch, yaw are those of C_s^n = C_b^n C_s^b (the sensor frame in NED).
+//
+// In a projected CRS the mapping frame is the grid frame g instead (x easting, y northing,
+// z up; client/trajectory/map_frame.hpp): R = C_i^g = R_z(gamma) C_i^m, gamma the grid
+// convergence at the sensor, and omega/phi/kappa are factored from it in the same way, so
+// kappa refers to grid north. For a level sensor with heading psi (true north), the grid
+// azimuth of its x axis is psi - gamma and kappa = 90 deg - (psi - gamma).
 #pragma once
 
 #include "service/nav/attitude.hpp"
@@ -69,5 +75,17 @@ Eigen::Matrix3d image_to_mount();
 // The exterior orientation of the sensor from the IMU centre's position and attitude C_b^n.
 ExteriorOrientation exterior_orientation(const nav::Geodetic &imu_pos, const Eigen::Quaterniond &q_bn,
                                          const SensorMount &mount);
+
+// Omega, phi, kappa of the image frame in the grid frame of a projected CRS whose grid
+// convergence at the sensor is convergence_rad: R_x(omega) R_y(phi) R_z(kappa) = R_z(gamma) R_im.
+OmegaPhiKappa grid_opk(const ExteriorOrientation &eo, double convergence_rad);
+
+// Standard deviations of omega, phi, kappa (in local ENU for convergence_rad = 0, else in the
+// grid frame) from those of the IMU's roll, pitch, yaw taken as uncorrelated, by the law of
+// error propagation (Koch 1999, Parameter Estimation and Hypothesis Testing, §2.6):
+// sigma_opk^2 = diag(J diag(sigma_rpy^2) J^T), J = d(omega, phi, kappa)/d(roll, pitch, yaw) by
+// central differences. The lever arm and boresight are taken as exact.
+Eigen::Vector3d opk_std_rad(const Eigen::Quaterniond &q_bn, const Eigen::Vector3d &std_rpy_rad,
+                            const SensorMount &mount, double convergence_rad);
 
 } // namespace geotraj::client

@@ -11,11 +11,13 @@ target_link_libraries(client_cli_test PRIVATE geotraj_client_cli)
 geotraj_test(client_trajectory_test
     trajectory/epoch_selection_test.cpp
     trajectory/exterior_orientation_test.cpp
+    trajectory/map_frame_test.cpp
     trajectory/trajectory_interpolation_test.cpp
     trajectory/trajectory_reader_test.cpp
     trajectory/truth_comparison_test.cpp
 )
-target_link_libraries(client_trajectory_test PRIVATE geotraj_client_trajectory geotraj_sim)
+target_link_libraries(client_trajectory_test PRIVATE geotraj_client_trajectory geotraj_sim ${GEOGRAPHICLIB_LIBRARY})
+target_include_directories(client_trajectory_test SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
 
 geotraj_test(client_formats_test
     formats/event_times_test.cpp
@@ -85,3 +87,11 @@ target_link_libraries(client_report_cli_test PRIVATE geotraj_test_processed_miss
 target_compile_definitions(client_report_cli_test PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>"
                                                           GEOTRAJ_CHROMIUM="${GEOTRAJ_CHROMIUM_EXE}")
 add_dependencies(client_report_cli_test geotraj)
+
+# geotraj export, pose and events in a map frame (--crs, --height) against GeographicLib's UTM.
+geotraj_test(client_map_frames_cli_test commands/map_frames_cli_test.cpp)
+target_link_libraries(client_map_frames_cli_test PRIVATE geotraj_client_formats geotraj_test_processed_mission
+                                                         ${GEOGRAPHICLIB_LIBRARY})
+target_include_directories(client_map_frames_cli_test SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
+target_compile_definitions(client_map_frames_cli_test PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>")
+add_dependencies(client_map_frames_cli_test geotraj)

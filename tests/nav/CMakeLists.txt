@@ -1,6 +1,3 @@
-find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
-find_path(GEOGRAPHICLIB_INCLUDE_DIR NAMES GeographicLib/Geocentric.hpp REQUIRED)
-
 geotraj_test(nav_earth_test earth_test.cpp)
 target_link_libraries(nav_earth_test PRIVATE geotraj_nav ${GEOGRAPHICLIB_LIBRARY})
 target_include_directories(nav_earth_test SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})

@@ -6,6 +6,7 @@
 #include "client/cli/time_arg.hpp"
 #include "client/formats/sbet.hpp"
 #include "client/formats/trajectory_csv.hpp"
+#include "client/trajectory/map_frame.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"
 #include "storage/mission_repo.hpp"
@@ -291,6 +292,7 @@ TEST_F(ExportCli, KmlAtOneHertzBetweenUtcTimes) {
     for (std::string tuple; ss >> tuple;) {
         coords.push_back(split_numbers(tuple, ','));
     }
+    const client::MapFrame egm96(client::MapFrameSpec{"", "egm96"});
     // t0 is on a whole second: the epochs at t0 + 20, 21, ..., 80 s (--to inclusive)
     ASSERT_EQ(t0 % 1'000'000, 0);
     ASSERT_EQ(coords.size(), 61U);
@@ -302,7 +304,8 @@ TEST_F(ExportCli, KmlAtOneHertzBetweenUtcTimes) {
         ASSERT_EQ(coords[p].size(), 3U);
         EXPECT_NEAR(coords[p][0], it->lon_rad * kRadToDeg, 0.6e-8);
         EXPECT_NEAR(coords[p][1], it->lat_rad * kRadToDeg, 0.6e-8);
-        EXPECT_NEAR(coords[p][2], it->h_m, 0.6e-3);
+        // KML altitudes are above mean sea level: EGM96 (the geoid checked in map_frame_test.cpp)
+        EXPECT_NEAR(coords[p][2], egm96.to_map(nav::Geodetic{it->lat_rad, it->lon_rad, it->h_m}).height_m, 0.6e-3);
     }
 }
 

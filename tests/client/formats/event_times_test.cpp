@@ -45,6 +45,24 @@ TEST(EventTimes, SecondsOfWeekIsoCommentsAndBlankLines) {
     EXPECT_EQ(ev[3].utime, nav::gps_to_utime(2400, 345600.0));
 }
 
+TEST(EventTimes, LabelsAfterTheTime) {
+    const std::string text = "345612.250 IMG_0412.JPG\n"
+                             "345613.250\tstrip 2, image 7   # comment\n"
+                             "2026-01-05T12:34:56.5Z   \n"
+                             "abc def\n";
+    EXPECT_EQ(error_of([&] { parse_event_times(text, 2400, "t.txt"); }),
+              "t.txt line 4: bad time 'abc': neither GPS seconds of week nor UTC YYYY-MM-DDThh:mm:ss[.s]Z");
+    const std::vector<EventTime> ev = parse_event_times(text.substr(0, text.rfind("abc")), 2400, "t.txt");
+    ASSERT_EQ(ev.size(), 3U);
+    EXPECT_EQ(ev[0].label, "IMG_0412.JPG");
+    EXPECT_EQ(ev[0].text, "345612.250");
+    EXPECT_EQ(ev[0].utime, nav::gps_to_utime(2400, 345612.25));
+    EXPECT_EQ(ev[1].label, "strip 2, image 7");
+    EXPECT_EQ(ev[1].utime, nav::gps_to_utime(2400, 345613.25));
+    EXPECT_EQ(ev[2].label, "");
+    EXPECT_FALSE(ev[2].gps_sow);
+}
+
 TEST(EventTimes, ErrorsNameTheFileAndLine) {
     EXPECT_EQ(error_of([] { parse_event_times("345612.25\nabc\n", 2400, "t.txt"); }),
               "t.txt line 2: bad time 'abc': neither GPS seconds of week nor UTC YYYY-MM-DDThh:mm:ss[.s]Z");

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 namespace geotraj::client {
 namespace {
@@ -108,6 +110,56 @@ TEST(ExteriorOrientation, AgainstImageAxesBuiltFromTruth) {
         // roll, pitch, yaw of the sensor frame
         const Eigen::Matrix3d C_rpy = rz(eo.rpy.yaw_rad) * ry(eo.rpy.pitch_rad) * rx(eo.rpy.roll_rad);
         EXPECT_LT((C_rpy - C_sn).norm(), 1e-6) << "t = " << t;
+    }
+}
+
+// The propagated std of omega, phi, kappa against a Monte Carlo run of the same rotation chain
+// (20000 draws of roll, pitch, yaw errors): sampling error of a std about 0.5 %.
+TEST(ExteriorOrientation, OpkStdMatchesMonteCarlo) {
+    const nav::Euler rpy{20.0 * kDeg, -5.0 * kDeg, 130.0 * kDeg};
+    const Eigen::Quaterniond q_bn(nav::euler_to_dcm(rpy));
+    const Eigen::Vector3d std_rpy(0.01 * kDeg, 0.02 * kDeg, 0.05 * kDeg);
+    SensorMount mount;
+    mount.boresight = {1.5 * kDeg, -2.0 * kDeg, 90.0 * kDeg};
+    for (const double gamma : {0.0, 1.2 * kDeg}) {
+        const Eigen::Vector3d propagated = opk_std_rad(q_bn, std_rpy, mount, gamma);
+        std::mt19937_64 rng(7);
+        std::normal_distribution<double> unit(0.0, 1.0);
+        const nav::Geodetic pos{48.0 * kDeg, 9.0 * kDeg, 500.0};
+        const OmegaPhiKappa o0 = grid_opk(exterior_orientation(pos, q_bn, mount), gamma);
+        Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
+        constexpr int kDraws = 20000;
+        for (int i = 0; i < kDraws; ++i) {
+            const nav::Euler d{rpy.roll_rad + std_rpy.x() * unit(rng), rpy.pitch_rad + std_rpy.y() * unit(rng),
+                               rpy.yaw_rad + std_rpy.z() * unit(rng)};
+            const OmegaPhiKappa o =
+                grid_opk(exterior_orientation(pos, Eigen::Quaterniond(nav::euler_to_dcm(d)), mount), gamma);
+            const Eigen::Vector3d diff(nav::wrap_pi(o.omega_rad - o0.omega_rad), o.phi_rad - o0.phi_rad,
+                                       nav::wrap_pi(o.kappa_rad - o0.kappa_rad));
+            sum_sq += diff.cwiseAbs2();
+        }
+        const Eigen::Vector3d sampled = (sum_sq / kDraws).cwiseSqrt();
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_NEAR(propagated[k], sampled[k], 0.02 * sampled[k]) << "angle " << k << " gamma " << gamma;
+        }
+        std::printf("opk std (deg) propagated %.5f %.5f %.5f, Monte Carlo %.5f %.5f %.5f\n", propagated.x() / kDeg,
+                    propagated.y() / kDeg, propagated.z() / kDeg, sampled.x() / kDeg, sampled.y() / kDeg,
+                    sampled.z() / kDeg);
+    }
+}
+
+// Grid kappa of a level sensor: 90 deg - (heading - convergence), its x axis's grid azimuth.
+TEST(ExteriorOrientation, GridKappaOfALevelSensorIsItsGridAzimuth) {
+    const nav::Geodetic pos{48.0 * kDeg, 9.0 * kDeg, 500.0};
+    for (const double yaw_deg : {0.0, 37.0, 179.0, -120.0}) {
+        const Eigen::Quaterniond q_bn(nav::euler_to_dcm(nav::Euler{0.0, 0.0, yaw_deg * kDeg}));
+        const ExteriorOrientation eo = exterior_orientation(pos, q_bn, SensorMount{});
+        for (const double gamma_deg : {-2.5, 0.7}) {
+            const OmegaPhiKappa o = grid_opk(eo, gamma_deg * kDeg);
+            EXPECT_NEAR(o.omega_rad, 0.0, 1e-12);
+            EXPECT_NEAR(o.phi_rad, 0.0, 1e-12);
+            EXPECT_NEAR(std::remainder(o.kappa_rad / kDeg - (90.0 - (yaw_deg - gamma_deg)), 360.0), 0.0, 1e-9);
+        }
     }
 }
 
