@@ -47,3 +47,6 @@ engine:
   sensor_errors: bias+scale
   arc_length_s: 60
   max_iterations: 20
+  # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
+  # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.
+  gnss_time_offset_ms: 0

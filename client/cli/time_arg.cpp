@@ -149,6 +149,23 @@ int64_t parse_iso_utc(std::string_view text) {
 
 } // namespace
 
+int64_t calendar_to_utime(int year, int month, int day, int hour, int minute, double second, bool utc) {
+    const int64_t days = days_from_civil(year, month, day);
+    const Civil back = civil_from_days(days);
+    if (month < 1 || month > 12 || back.m != month || back.d != day || hour < 0 || hour > 23 || minute < 0 ||
+        minute > 59 || !(second >= 0.0 && second < 61.0)) {
+        throw std::runtime_error("no such date or time of day");
+    }
+    const int64_t whole_s = static_cast<int64_t>(std::floor(second));
+    const int64_t micros = std::llround((second - static_cast<double>(whole_s)) * 1e6);
+    const int64_t unix_s = days * 86400 + hour * 3600 + minute * 60 + whole_s;
+    if (unix_s < kGpsEpochUnixS) {
+        throw std::runtime_error("before the GPS epoch 1980-01-06");
+    }
+    const int64_t gps_s = unix_s - kGpsEpochUnixS + (utc ? gps_minus_utc_s(unix_s) : 0);
+    return gps_s * nav::kMicrosPerSecond + micros;
+}
+
 int gps_minus_utc_s(int64_t unix_s) {
     int leap = 0;
     for (const auto &[y, m] : kLeapSecondStarts) {

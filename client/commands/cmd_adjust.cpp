@@ -2,7 +2,7 @@
 // optional CSV of the trajectory and a comparison against a truth trajectory.
 #include "client/cli/adjust_config_file.hpp"
 #include "client/commands/command.hpp"
-#include "client/formats/gnss_text.hpp"
+#include "client/formats/gnss_file.hpp"
 #include "client/formats/imu_text.hpp"
 #include "client/formats/trajectory_csv.hpp"
 #include "client/formats/truth_nav.hpp"
@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace geotraj::client {
@@ -30,7 +31,20 @@ struct AdjustOptions {
     std::string truth_path;
     bool json = false;
     bool verbose = false;
+    std::string gnss_heights = "header";
 };
+
+// What the text readers found: rows, duplicates dropped, gaps, overlapping samples, rollovers.
+nlohmann::ordered_json series_json(const TextSeriesReport &r) {
+    return {{"rows", r.rows},
+            {"duplicates_dropped", r.duplicates_dropped},
+            {"nominal_interval_s", r.nominal_interval_s},
+            {"gaps", r.gaps},
+            {"longest_gap_s", r.longest_gap_s},
+            {"total_gap_s", r.total_gap_s},
+            {"short_intervals", r.short_intervals},
+            {"week_rollovers", r.week_rollovers}};
+}
 
 adjust::AdjustConfig make_config(const AdjustOptions &o) {
     adjust::AdjustConfig config = o.config_path.empty() ? adjust::AdjustConfig{} : load_adjust_config(o.config_path);
@@ -44,8 +58,10 @@ adjust::AdjustConfig make_config(const AdjustOptions &o) {
 int run_adjust(const AdjustOptions &o) {
     const adjust::AdjustConfig config = make_config(o);
     adjust::AdjustInput input;
-    input.imu = read_imu_text(o.imu_path, o.gps_week);
-    input.dgps = read_gnss_text(o.gnss_path, o.gps_week);
+    TextSeriesReport imu_report;
+    input.imu = read_imu_text(o.imu_path, o.gps_week, &imu_report);
+    GnssFile gnss = read_gnss_file(o.gnss_path, o.gps_week, parse_gnss_heights(o.gnss_heights));
+    input.dgps = std::move(gnss.fixes);
     std::vector<nav::NavState> truth;
     if (!o.truth_path.empty()) {
         truth = read_truth_nav(o.truth_path, o.gps_week);
@@ -68,11 +84,19 @@ int run_adjust(const AdjustOptions &o) {
     if (o.json) {
         nlohmann::ordered_json j = adjust_summary_json(result, config);
         j["trajectory_csv"] = o.out_path.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.out_path);
+        j["input"] = {{"imu", series_json(imu_report)}, {"gnss", series_json(gnss.series)}};
+        j["input"]["gnss"]["format"] = gnss.format;
         if (accuracy) {
             j["truth"] = truth_comparison_json(*accuracy);
         }
         std::cout << j.dump(2) << "\n";
     } else {
+        if (series_notable(imu_report)) {
+            std::cout << describe_series(o.imu_path, imu_report) << "\n";
+        }
+        if (!gnss.description.empty()) {
+            std::cout << gnss.description << "\n";
+        }
         std::cout << format_adjust_summary(result, config);
         if (!o.out_path.empty()) {
             std::cout << "trajectory: " << result.trajectory.size() << " epochs written to " << o.out_path << "\n";
@@ -91,8 +115,13 @@ Command add_adjust_command(CLI::App &app) {
     CLI::App *sub =
         app.add_subcommand("adjust", "Least-squares GPS/INS integration of KF-GINS IMU and GNSS text files");
     sub->add_option("--imu", o->imu_path, "IMU increments: sow, dtheta x y z (rad), dvel x y z (m/s), FRD")->required();
-    sub->add_option("--gnss", o->gnss_path, "GNSS fixes: sow, lat lon (deg), h (m), std N E D (m) [, vel, vel std]")
+    sub->add_option("--gnss", o->gnss_path,
+                    "GNSS fixes: RTKLIB .pos (told by its header), or KF-GINS text: sow, lat lon (deg), h (m), std N E "
+                    "D (m) [, vel, vel std]")
         ->required();
+    sub->add_option("--gnss-heights", o->gnss_heights,
+                    "RTKLIB .pos heights: header (as its header says; ellipsoidal when it does not), ellipsoidal, or "
+                    "egm96 (above the EGM96 geoid, made ellipsoidal)");
     sub->add_option("--gps-week", o->gps_week, "GPS week of the files' seconds of week (default: week 0)")
         ->check(CLI::Range(0, 100000));
     sub->add_option("--config", o->config_path, "YAML settings (a map, or an engine: section)");

@@ -1,16 +1,19 @@
-# The files geotraj reads and writes: KF-GINS IMU and GNSS text, truth .nav, event times,
+# The files geotraj reads and writes: KF-GINS IMU and GNSS text, RTKLIB .pos, truth .nav, event times,
 # trajectory and events CSV, SBET/smrmsg, GeoJSON/KML, pose JSON, flights as LCM log files.
 # May use: client/trajectory, client/cli, storage, service/nav, service/adjust, lcmtypes.
 add_library(geotraj_client_formats
     event_times.cpp
     events_csv.cpp
+    file_time.cpp
     flight_log.cpp
+    gnss_file.cpp
     gnss_text.cpp
     html_escape.cpp
     imu_text.cpp
     lcm_log_writer.cpp
     numeric_text.cpp
     pose_json.cpp
+    rtklib_pos.cpp
     sbet.cpp
     track_files.cpp
     trajectory_csv.cpp

@@ -23,20 +23,33 @@ void require_positive_std(const Eigen::Vector3d &std, const std::string &path, i
 
 } // namespace
 
-std::vector<nav::DgpsFix> read_gnss_text(const std::string &path, std::optional<int> gps_week) {
+std::vector<nav::DgpsFix> read_gnss_text(const std::string &path, std::optional<int> gps_week,
+                                         TextSeriesReport *report) {
     const std::vector<TextRow> rows = read_numeric_rows(path, {7, 13});
+    FileClock clock(path, gps_week);
+    TextSeriesReport r;
+    r.rows = rows.size();
     std::vector<nav::DgpsFix> fixes;
     fixes.reserve(rows.size());
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-        const std::vector<double> &v = rows[i].values;
-        const int line_no = rows[i].line_no;
+    const TextRow *previous = nullptr;
+    for (const TextRow &row : rows) {
+        const std::vector<double> &v = row.values;
+        const int line_no = row.line_no;
         nav::DgpsFix f;
-        f.utime = file_time_to_utime(gps_week, v[0]);
-        if (i > 0 && f.utime <= fixes.back().utime) {
+        f.utime = clock.utime(v[0], line_no);
+        if (previous != nullptr && f.utime <= fixes.back().utime) {
+            if (f.utime == fixes.back().utime && v == previous->values) {
+                ++r.duplicates_dropped; // a record written twice
+                continue;
+            }
             throw line_error(path, line_no,
-                             "time " + format_number(v[0]) + " does not increase (previous " +
-                                 format_number(rows[i - 1].values[0]) + ")");
+                             "time " + format_number(v[0]) +
+                                 (f.utime == fixes.back().utime
+                                      ? " repeats line " + std::to_string(previous->line_no) + " with other values"
+                                      : " goes back from " + format_number(previous->values[0]) + " on line " +
+                                            std::to_string(previous->line_no)));
         }
+        previous = &row;
         if (std::abs(v[1]) > 90.0) {
             throw line_error(path, line_no, "latitude " + format_number(v[1]) + " deg is outside [-90, 90]");
         }
@@ -51,6 +64,10 @@ std::vector<nav::DgpsFix> read_gnss_text(const std::string &path, std::optional<
         }
         f.fix_type = kFixedAmbiguities;
         fixes.push_back(f);
+    }
+    r.week_rollovers = clock.rollovers();
+    if (report != nullptr) {
+        *report = r;
     }
     return fixes;
 }

@@ -16,6 +16,7 @@ std::vector<nav::NavState> read_truth_nav(const std::string &path, std::optional
     const std::vector<TextRow> rows = read_numeric_rows(path, {10, 11});
     std::vector<nav::NavState> truth;
     truth.reserve(rows.size());
+    FileClock clock(path, gps_week);
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const std::vector<double> &row = rows[i].values;
         const int line_no = rows[i].line_no;
@@ -28,7 +29,7 @@ std::vector<nav::NavState> read_truth_nav(const std::string &path, std::optional
             week = static_cast<int>(row[0]);
         }
         nav::NavState x;
-        x.utime = file_time_to_utime(week, row[c]);
+        x.utime = c == 1 && week ? file_utime(path, line_no, *week, row[c]) : clock.utime(row[c], line_no);
         if (i > 0 && x.utime <= truth.back().utime) {
             throw line_error(path, line_no,
                              "time " + format_number(row[c]) + " does not increase (previous " +

@@ -115,6 +115,7 @@ std::vector<std::string> setting_keys() {
             "convergence_tolerance",
             "output_rate_hz",
             "max_imu_gap_s",
+            "gnss_time_offset_ms",
             "initial_heading_offset_deg",
             "heading_search",
             "threads"};
@@ -182,6 +183,8 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.output_rate_hz = parse_double(key, value);
     } else if (key == "max_imu_gap_s") {
         c.max_imu_gap_s = parse_double(key, value);
+    } else if (key == "gnss_time_offset_ms") {
+        c.gnss_time_offset_s = parse_double(key, value) * 1e-3;
     } else if (key == "initial_heading_offset_deg") {
         c.initial_heading_offset_rad = parse_double(key, value) * kDeg;
     } else if (key == "heading_search") {
@@ -220,6 +223,7 @@ void validate(const AdjustConfig &c) {
     require(c.convergence_tolerance > 0.0, "convergence_tolerance must be positive");
     require(c.output_rate_hz >= 0.0, "output_rate_hz must not be negative");
     require(c.max_imu_gap_s > 0.0, "max_imu_gap_s must be positive");
+    require(std::abs(c.gnss_time_offset_s) <= 1.0, "gnss_time_offset_ms must lie within -1000 and 1000");
     require(c.threads >= 0, "threads must not be negative");
     require(c.lever_arm_m.allFinite() && c.lever_arm_m.norm() < 100.0, "lever_arm_m must be finite and under 100 m");
 }

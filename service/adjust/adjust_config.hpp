@@ -72,6 +72,10 @@ struct AdjustConfig {
 
     // Input limits: IMU gaps longer than this are an error, shorter ones are bridged, s.
     double max_imu_gap_s = 1.0;
+    // A known timing offset between the IMU and the GNSS clocks, added to every DGPS time
+    // before the adjustment, s (key gnss_time_offset_ms): a receiver whose position tags are
+    // late by 20 ms against the IMU takes -20 ms. Known offsets only; none is estimated.
+    double gnss_time_offset_s = 0.0;
 
     // Added to the heading of every arc's initial values, rad: for convergence studies (how
     // far off the initial heading may be); 0 in production.

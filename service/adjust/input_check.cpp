@@ -93,10 +93,12 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
     }
     const int64_t t_begin = out.imu.front().utime - nav::s_to_utime(out.imu.front().dt_s);
     const int64_t t_end = out.imu.back().utime;
+    const int64_t offset_us = std::llround(config.gnss_time_offset_s * 1e6); // |offset| <= 1 s (validate)
     for (std::size_t i = 0; i < input.dgps.size(); ++i) {
-        const nav::DgpsFix &f = input.dgps[i];
+        nav::DgpsFix f = input.dgps[i];
         check_dgps_fix(f);
-        if (i > 0 && f.utime <= input.dgps[i - 1].utime) {
+        f.utime += offset_us; // the known IMU-GNSS timing offset
+        if (i > 0 && input.dgps[i].utime <= input.dgps[i - 1].utime) {
             throw AdjustError("DGPS time does not increase at " + format_gps_time(f.utime));
         }
         if (f.utime >= t_begin && f.utime <= t_end) {

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace {
@@ -121,6 +122,29 @@ TEST_F(ShortFlight, NotConvergedIsSaid) {
     const adjust::AdjustResult r = adjust::run_adjustment(flight_->input(), cfg);
     EXPECT_FALSE(r.summary.converged);
     EXPECT_TRUE(contains(r.summary.message, "did not converge in")) << r.summary.message;
+}
+
+// A known IMU-GNSS timing offset: fixes tagged 40 ms late (2.8 m along track at 70 m/s) fit
+// badly; gnss_time_offset_ms = -40 gives back the solution of the right times.
+TEST_F(ShortFlight, KnownGnssTimeOffsetIsApplied) {
+    const adjust::AdjustResult right = adjust::run_adjustment(flight_->input(), config());
+    adjust::AdjustInput late = flight_->input();
+    for (auto &f : late.dgps) {
+        f.utime += 40'000;
+    }
+    const adjust::AdjustResult wrong = adjust::run_adjustment(late, config());
+    adjust::AdjustConfig cfg = config();
+    adjust::apply_setting(cfg, "gnss_time_offset_ms", "-40");
+    adjust::validate(cfg);
+    const adjust::AdjustResult corrected = adjust::run_adjustment(late, cfg);
+    std::printf("gnss_time_offset_ms: sigma0 right times %.3f, 40 ms late %.3f, corrected %.3f\n", right.summary.sigma0,
+                wrong.summary.sigma0, corrected.summary.sigma0);
+    EXPECT_GT(wrong.summary.sigma0, 1.2 * right.summary.sigma0); // the arcs absorb part of it on the lines
+    EXPECT_NEAR(corrected.summary.sigma0, right.summary.sigma0, 1e-9 * right.summary.sigma0);
+    const test::Accuracy a = test::accuracy(corrected, *flight_, 10);
+    EXPECT_LT(a.pos_rms_m, 0.05) << test::describe(a);
+    adjust::apply_setting(cfg, "gnss_time_offset_ms", "1500");
+    EXPECT_THROW(adjust::validate(cfg), std::invalid_argument);
 }
 
 TEST(AdjustConfig, BadSettingsNameTheKey) {

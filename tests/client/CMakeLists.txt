@@ -22,6 +22,7 @@ target_include_directories(client_trajectory_test SYSTEM PRIVATE ${GEOGRAPHICLIB
 geotraj_test(client_formats_test
     formats/event_times_test.cpp
     formats/malformed_input_test.cpp
+    formats/rtklib_pos_test.cpp
     formats/sbet_test.cpp
     formats/text_readers_test.cpp
     formats/trajectory_csv_test.cpp

@@ -158,6 +158,90 @@ TEST_F(AdjustCli, GnssInsSimFlightAgainstTruth) {
 
 // The first 250 s (lead-in, line 1 and the first turn; a straight line alone leaves the heading
 // unobservable) with the default arcs: the text summary, the truth table, progress on stderr.
+// The same flight as a real logger might write it: two dropouts (0.5 s and 50 ms) and 20 rows
+// written twice. The reader drops the duplicates, the engine bridges the gaps, the accuracy
+// stays within 10 % of the clean file's, and the summary says what was done.
+TEST_F(AdjustCli, DropoutsAndDuplicatesGiveTheCleanAccuracy) {
+    const test::TempDir out_dir;
+    const std::vector<std::string> rows = read_lines(file("imu-errors.txt"));
+    ASSERT_EQ(rows.size(), 50800u);
+    {
+        std::ofstream f(out_dir.file("imu-corrupted.txt"));
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            if ((i >= 20000 && i < 20050) || (i >= 35000 && i < 35005)) {
+                continue; // 0.5 s and 50 ms lost at 100 Hz
+            }
+            f << rows[i] << "\n";
+            if (i % 2000 == 500 && i < 40000) {
+                f << rows[i] << "\n"; // written twice
+            }
+        }
+    }
+    const std::string common =
+        " --gnss '" + file("gnss.txt") + "' --config '" + file("config.yaml") + "' --truth '" + file("truth.txt") + "'";
+    const ProcessRun clean = run_geotraj(out_dir, "adjust --imu '" + file("imu-errors.txt") + "'" + common + " --json");
+    ASSERT_EQ(clean.exit_code, 0) << clean.err;
+    const ProcessRun bad =
+        run_geotraj(out_dir, "adjust --imu '" + out_dir.file("imu-corrupted.txt") + "'" + common + " --json");
+    ASSERT_EQ(bad.exit_code, 0) << bad.err;
+    const nlohmann::json jc = nlohmann::json::parse(clean.out), jb = nlohmann::json::parse(bad.out);
+    const nlohmann::json &in = jb.at("input").at("imu");
+    EXPECT_EQ(in.at("duplicates_dropped"), 20);
+    EXPECT_EQ(in.at("gaps"), 2);
+    EXPECT_NEAR(in.at("longest_gap_s").get<double>(), 0.5, 1e-9);
+    EXPECT_NEAR(in.at("total_gap_s").get<double>(), 0.55, 1e-9);
+    EXPECT_EQ(jb.at("imu").at("missing"), 55) << "the engine bridged the 55 lost samples";
+    EXPECT_EQ(jb.at("imu").at("gaps").size(), 2u);
+    EXPECT_EQ(jc.at("input").at("imu").at("duplicates_dropped"), 0);
+    EXPECT_TRUE(jb.at("converged").get<bool>());
+    const double rms_clean = jc.at("truth").at("pos_rms_3d_m").get<double>();
+    const double rms_bad = jb.at("truth").at("pos_rms_3d_m").get<double>();
+    std::printf("dev-southern-ew position rms 3D: clean %.4f m, with 2 dropouts and 20 duplicates %.4f m\n", rms_clean,
+                rms_bad);
+    EXPECT_LT(rms_bad, 1.1 * rms_clean);
+    const ProcessRun text = run_geotraj(out_dir, "adjust --imu '" + out_dir.file("imu-corrupted.txt") + "'" + common);
+    ASSERT_EQ(text.exit_code, 0) << text.err;
+    EXPECT_NE(text.out.find("imu-corrupted.txt: 50765 rows, nominal interval 0.010000 s; 20 exact duplicates dropped; "
+                            "2 gaps (longest 0.500 s, 0.550 s in all) left to the adjustment to bridge\n"),
+              std::string::npos)
+        << text.out;
+    EXPECT_NE(text.out.find("55 IMU samples missing in 2 gaps, bridged by interpolation"), std::string::npos)
+        << text.out;
+}
+
+// The same GNSS fixes as an RTKLIB .pos file (GPS week and time of week, Q = 1) give the same
+// solution as the KF-GINS text: the format is told from the header.
+TEST_F(AdjustCli, RtklibPosGivesTheSameSolution) {
+    const test::TempDir out_dir;
+    {
+        std::ofstream pos(out_dir.file("gnss.pos"));
+        pos << "% program   : RTKLIB ver.2.4.3\n"
+               "% (lat/lon/height=WGS84/ellipsoidal,Q=1:fix,2:float,3:sbas,4:dgps,5:single,6:ppp)\n"
+               "%  GPST                  latitude(deg) longitude(deg)  height(m)   Q  ns   sdn(m)   sde(m)   sdu(m)"
+               "  sdne(m)  sdeu(m)  sdun(m) age(s)  ratio\n";
+        for (const std::string &line : read_lines(file("gnss.txt"))) {
+            std::istringstream in(line);
+            std::string sow, lat, lon, h, sn, se, sd;
+            in >> sow >> lat >> lon >> h >> sn >> se >> sd;
+            pos << "0 " << sow << " " << lat << " " << lon << " " << h << " 1 20 " << sn << " " << se << " " << sd
+                << " 0 0 0 0.0 99.9\n";
+        }
+    }
+    const std::string common = " --config '" + file("config.yaml") + "' --truth '" + file("truth.txt") + "' --json";
+    const ProcessRun text = run_geotraj(out_dir, "adjust --imu '" + file("imu-errors.txt") + "' --gnss '" +
+                                                     file("gnss.txt") + "'" + common);
+    ASSERT_EQ(text.exit_code, 0) << text.err;
+    const ProcessRun pos = run_geotraj(out_dir, "adjust --imu '" + file("imu-errors.txt") + "' --gnss '" +
+                                                    out_dir.file("gnss.pos") + "'" + common);
+    ASSERT_EQ(pos.exit_code, 0) << pos.err;
+    const nlohmann::json jt = nlohmann::json::parse(text.out), jp = nlohmann::json::parse(pos.out);
+    EXPECT_EQ(jp.at("input").at("gnss").at("format"), "rtklib");
+    EXPECT_EQ(jt.at("input").at("gnss").at("format"), "kfgins");
+    EXPECT_EQ(jp.at("dgps").at("epochs"), jt.at("dgps").at("epochs"));
+    EXPECT_DOUBLE_EQ(jp.at("sigma0").get<double>(), jt.at("sigma0").get<double>());
+    EXPECT_DOUBLE_EQ(jp.at("truth").at("pos_rms_3d_m").get<double>(), jt.at("truth").at("pos_rms_3d_m").get<double>());
+}
+
 TEST_F(AdjustCli, TextSummaryOnTheFirst250Seconds) {
     const test::TempDir out_dir;
     std::string imu, gnss;

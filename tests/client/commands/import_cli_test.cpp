@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <vector>
@@ -167,6 +168,39 @@ TEST_F(ImportKfgins, GnssVelocityColumnsBecomeTheFixVelocity) {
     // the fix at the first IMU sample's start opens the mission
     EXPECT_EQ(v.missions.front().utime, v.dgps[0].utime);
     EXPECT_EQ(v.channels[1], "GEOTRAJ_DGPS");
+}
+
+// A logger's dropout and twice-written rows: the duplicates are not imported, the sample after
+// the dropout keeps the nominal interval (the recorder and the engine see a gap to bridge, not
+// one increment over it), and the import says so.
+TEST_F(ImportKfgins, DropoutsAndDuplicatesAreFoundAndReported) {
+    std::stringstream in(slurp(dir.file("kf/imu.txt")));
+    std::string kept;
+    int n = 0;
+    int duplicates = 0;
+    for (std::string line; std::getline(in, line); ++n) {
+        if (n >= 3000 && n < 3100) {
+            continue; // 0.5 s lost at 200 Hz
+        }
+        kept += line + "\n";
+        if (n % 1000 == 7) {
+            kept += line + "\n";
+            ++duplicates;
+        }
+    }
+    const std::string imu = dir.write("gap_imu.txt", kept);
+    ASSERT_EQ(run(import_cmd(imu, dir.file("kf/gnss.txt"), dir.file("g.lcmlog"))), 0) << slurp(dir.file("err.txt"));
+    const Log a = read_log(dir.file("a.lcmlog"));
+    const Log g = read_log(dir.file("g.lcmlog"));
+    ASSERT_EQ(g.imu.size(), a.imu.size() - 100);
+    EXPECT_EQ(g.imu[3000].utime - g.imu[2999].utime, 505'000);
+    EXPECT_NEAR(g.imu[3000].dt, 0.005, 1e-9) << "the increment after the dropout covers one nominal interval";
+    const std::string out = slurp(dir.file("out.txt"));
+    EXPECT_NE(out.find(imu + ": " + std::to_string(n - 100 + duplicates) + " rows, nominal interval 0.005000 s; " +
+                       std::to_string(duplicates) +
+                       " exact duplicates dropped; 1 gaps (longest 0.500 s, 0.500 s in all)"),
+              std::string::npos)
+        << out;
 }
 
 TEST_F(ImportKfgins, BadLineIsAnErrorWithItsLineAndNoOutput) {

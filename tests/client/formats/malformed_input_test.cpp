@@ -67,10 +67,28 @@ TEST(MalformedInput, ImuNonFinite) {
 
 TEST(MalformedInput, ImuTimeDoesNotIncrease) {
     const test::TempDir dir;
-    EXPECT_EQ(imu_error(dir, "1234.49" + kImuRow + "1234.5" + kImuRow + "\n1234.5" + kImuRow),
-              dir.file("imu.txt") + ":4: time 1234.5 does not increase (previous 1234.5)");
+    EXPECT_EQ(imu_error(dir, "1234.49" + kImuRow + "1234.5" + kImuRow + "\n1234.5 0 0 0 0 0 -0.097\n"),
+              dir.file("imu.txt") + ":4: time 1234.5 repeats line 2 with other values");
     EXPECT_EQ(imu_error(dir, "10" + kImuRow + "9.99" + kImuRow),
-              dir.file("imu.txt") + ":2: time 9.99 does not increase (previous 10)");
+              dir.file("imu.txt") + ":2: time 9.99 goes back from 10 on line 1");
+    // an exact duplicate is dropped, not an error
+    EXPECT_EQ(imu_error(dir, "1234.49" + kImuRow + "1234.5" + kImuRow + "\n1234.5" + kImuRow), "");
+}
+
+// Times that are no second of week: an error naming the line, no overflow in the µs arithmetic.
+TEST(MalformedInput, AbsurdTimes) {
+    const test::TempDir dir;
+    EXPECT_EQ(imu_error(dir, "1e300" + kImuRow),
+              dir.file("imu.txt") + ":1: time 1e+300 s is not a GPS second of week (0 to 604800)");
+    EXPECT_EQ(imu_error(dir, "0.01" + kImuRow + "604800.5" + kImuRow),
+              dir.file("imu.txt") + ":2: time 604800.5 s is not a GPS second of week (0 to 604800)");
+    EXPECT_EQ(imu_error(dir, "-0.01" + kImuRow),
+              dir.file("imu.txt") + ":1: time -0.01 s is not a GPS second of week (0 to 604800)");
+    EXPECT_EQ(gnss_error(dir, "1e18 45 10 100 0.1 0.1 0.2\n"),
+              dir.file("gnss.txt") + ":1: time 1e+18 s is not a GPS second of week (0 to 604800)");
+    const std::string truth = dir.write("truth.nav", "2300 1e300 45 10 100 0 0 0 0 0 0\n");
+    EXPECT_EQ(error_of([&] { client::read_truth_nav(truth, 2300); }),
+              truth + ":1: time 1e+300 s is not a GPS second of week (0 to 604800)");
 }
 
 TEST(MalformedInput, ImuSingleRow) {
@@ -109,8 +127,9 @@ TEST(MalformedInput, GnssValues) {
               dir.file("gnss.txt") + ":1: velocity std must be positive, found -0.1");
     EXPECT_EQ(gnss_error(dir, "1 95 10 100 0.1 0.1 0.2\n"),
               dir.file("gnss.txt") + ":1: latitude 95 deg is outside [-90, 90]");
-    EXPECT_EQ(gnss_error(dir, "1 45 10 100 0.1 0.1 0.2\n1 45 10 100 0.1 0.1 0.2\n"),
-              dir.file("gnss.txt") + ":2: time 1 does not increase (previous 1)");
+    EXPECT_EQ(gnss_error(dir, "1 45 10 100 0.1 0.1 0.2\n1 45 10 100.5 0.1 0.1 0.2\n"),
+              dir.file("gnss.txt") + ":2: time 1 repeats line 1 with other values");
+    EXPECT_EQ(gnss_error(dir, "1 45 10 100 0.1 0.1 0.2\n1 45 10 100 0.1 0.1 0.2\n"), "") << "exact duplicate dropped";
     EXPECT_EQ(gnss_error(dir, "1 45 10 inf 0.1 0.1 0.2\n"), dir.file("gnss.txt") + ":1: not a finite number: 'inf'");
 }
 

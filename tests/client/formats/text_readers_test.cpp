@@ -49,17 +49,64 @@ TEST(ImuText, RoundTripWithCommentsAndBlankLines) {
     }
 }
 
-TEST(ImuText, WithoutWeekTimesFromZeroAndFirstDtFromSecondRow) {
+TEST(ImuText, WithoutWeekTimesFromZeroAndDtFromTheNominalInterval) {
     const test::TempDir dir;
-    const std::string path = dir.write("imu.txt", "0 0 0 0 0 0 -0.098\n0.01 0 0 0 0 0 -0.098\n0.03 1 2 3 4 5 6\n");
-    const auto imu = client::read_imu_text(path, std::nullopt);
-    ASSERT_EQ(imu.size(), 3u);
+    const std::string path = dir.write("imu.txt", "0 0 0 0 0 0 -0.098\n0.01 0 0 0 0 0 -0.098\n0.0201 0 0 0 0 0 0\n"
+                                                  "0.0401 1 2 3 4 5 6\n");
+    client::TextSeriesReport report;
+    const auto imu = client::read_imu_text(path, std::nullopt, &report);
+    ASSERT_EQ(imu.size(), 4u);
     EXPECT_EQ(imu[0].utime, 0);
     EXPECT_EQ(imu[1].utime, 10000);
-    EXPECT_EQ(imu[2].utime, 30000);
-    EXPECT_DOUBLE_EQ(imu[0].dt_s, 0.01);
-    EXPECT_DOUBLE_EQ(imu[1].dt_s, 0.01);
-    EXPECT_DOUBLE_EQ(imu[2].dt_s, 0.02);
+    EXPECT_EQ(imu[3].utime, 40100);
+    EXPECT_DOUBLE_EQ(imu[0].dt_s, 0.0101) << "the first row: the nominal (median) interval";
+    EXPECT_DOUBLE_EQ(imu[1].dt_s, 0.01) << "within 1.5 nominal: the row's own interval";
+    EXPECT_DOUBLE_EQ(imu[2].dt_s, 0.0101);
+    EXPECT_DOUBLE_EQ(imu[3].dt_s, 0.0101) << "after a gap: the nominal interval, the rest is left to bridge";
+    EXPECT_EQ(report.gaps, 1u);
+    EXPECT_NEAR(report.longest_gap_s, 0.0099, 1e-12);
+    EXPECT_EQ(report.duplicates_dropped, 0u);
+}
+
+// A logger that wrote records twice and lost some: exact duplicates dropped and counted, the
+// gaps found against the nominal rate and reported, the week rollover followed.
+TEST(ImuText, DuplicatesGapsAndWeekRollover) {
+    const test::TempDir dir;
+    std::string text;
+    const auto row = [](double t, double v) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "%.3f 0 0 %.6f 0 0 -0.098\n", t, v);
+        return std::string(buf);
+    };
+    double t = 604799.0;
+    for (int i = 0; i < 300; ++i, t += 0.01) {
+        const double sow = t >= 604800.0 ? t - 604800.0 : t;
+        if (i >= 100 && i < 150) {
+            continue; // a 0.5 s dropout across the week's end
+        }
+        text += row(sow, 1e-5 * i);
+        if (i % 10 == 3) {
+            text += row(sow, 1e-5 * i); // written twice
+        }
+    }
+    const std::string path = dir.write("imu.txt", text);
+    client::TextSeriesReport report;
+    const auto imu = client::read_imu_text(path, 2400, &report);
+    ASSERT_EQ(imu.size(), 250u);
+    EXPECT_EQ(report.rows, 275u);
+    EXPECT_EQ(report.duplicates_dropped, 25u);
+    EXPECT_EQ(report.gaps, 1u);
+    EXPECT_NEAR(report.longest_gap_s, 0.5, 1e-9);
+    EXPECT_NEAR(report.total_gap_s, 0.5, 1e-9);
+    EXPECT_EQ(report.week_rollovers, 1);
+    EXPECT_EQ(imu.back().utime, nav::gps_to_utime(2401, 604799.0 + 2.99 - 604800.0));
+    for (std::size_t i = 1; i < imu.size(); ++i) {
+        ASSERT_GT(imu[i].utime, imu[i - 1].utime);
+        ASSERT_NEAR(imu[i].dt_s, 0.01, 1e-9);
+    }
+    EXPECT_EQ(client::describe_series("imu.txt", report),
+              "imu.txt: 275 rows, nominal interval 0.010000 s; 25 exact duplicates dropped; 1 gaps (longest 0.500 s, "
+              "0.500 s in all) left to the adjustment to bridge; seconds of week wrapped to 0 1 times (week rollover)");
 }
 
 TEST(GnssText, SevenColumnRoundTrip) {
