@@ -1,5 +1,8 @@
 // A bounded multi-producer queue: push never blocks (it fails when full, the caller counts
 // the drop); the consumer takes everything waiting at once, waiting up to a timeout.
+// Room is kept for the few items that must not be lost (mission control beside a flood of
+// samples): an ordinary push fails at `capacity` items, a reserved one only at
+// `capacity + reserve`. One FIFO order for all, so control keeps its place among the samples.
 #pragma once
 
 #include <chrono>
@@ -13,13 +16,14 @@ namespace geotraj::recorder {
 
 template <class T> class BoundedQueue {
 public:
-    explicit BoundedQueue(size_t capacity) : capacity_(capacity) {}
+    explicit BoundedQueue(size_t capacity, size_t reserve = 0) : capacity_(capacity), reserve_(reserve) {}
 
-    // False (the item dropped) when the queue holds `capacity` items.
-    bool try_push(T item) {
+    // False (the item dropped) when the queue holds `capacity` items, or `capacity + reserve`
+    // for a reserved push.
+    bool try_push(T item, bool reserved = false) {
         {
             std::lock_guard lock(mutex_);
-            if (items_.size() >= capacity_) {
+            if (items_.size() >= capacity_ + (reserved ? reserve_ : 0)) {
                 return false;
             }
             items_.push_back(std::move(item));
@@ -55,6 +59,7 @@ public:
 
 private:
     const size_t capacity_;
+    const size_t reserve_;
     mutable std::mutex mutex_;
     std::condition_variable ready_;
     std::deque<T> items_;

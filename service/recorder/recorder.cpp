@@ -8,11 +8,19 @@
 #include <chrono>
 #include <deque>
 #include <stdexcept>
+#include <type_traits>
 
 namespace geotraj::recorder {
 
+namespace {
+// Queue room kept for mission control messages beyond queue_capacity: far more than a burst of
+// OPEN/CLOSE/ABORT/REPROCESS from every platform could need while the writer catches up.
+constexpr size_t kControlReserve = 1000;
+} // namespace
+
 Recorder::Recorder(const std::string &lcm_url, const std::filesystem::path &db_path, RecorderConfig config)
-    : config_(std::move(config)), lcm_(lcm_url), queue_(config_.queue_capacity), receive_log_(config_.log_interval) {
+    : config_(std::move(config)), lcm_(lcm_url), queue_(config_.queue_capacity, kControlReserve),
+      receive_log_(config_.log_interval) {
     if (!lcm_.good()) {
         throw std::runtime_error("cannot open LCM at '" + lcm_url + "'");
     }
@@ -82,7 +90,10 @@ template <class Message> void Recorder::decode_and_push(const lcm::ReceiveBuffer
         receive_log_.warn("undecodable packet", std::to_string(rbuf->data_size) + " bytes on " + channel);
         return;
     }
-    if (!queue_.try_push(InboundMessage(std::move(msg)))) {
+    // mission_t (OPEN, CLOSE, ABORT, REPROCESS) may use the room kept for control: a full
+    // queue of samples never drops the message that opens or closes their mission.
+    constexpr bool kControl = std::is_same_v<Message, geotraj::mission_t>;
+    if (!queue_.try_push(InboundMessage(std::move(msg)), kControl)) {
         ++counters_.rejected_queue_full;
         receive_log_.warn("queue full", "message on " + channel + " dropped");
     }

@@ -1,4 +1,5 @@
 // The recorder's per-sample checks without LCM: plausibility and time/sequence order.
+#include "service/recorder/bounded_queue.hpp"
 #include "service/recorder/plausibility.hpp"
 #include "service/recorder/sample_conversion.hpp"
 #include "service/recorder/series_check.hpp"
@@ -15,6 +16,24 @@ namespace {
 
 using service_test::dgps_msg;
 using service_test::imu_msg;
+
+// The queue between the LCM thread and the writer: samples fail at its capacity, control
+// messages use the room kept for them, and everything comes out in the order it went in.
+TEST(BoundedQueue, ControlMessagesUseTheReservedRoom) {
+    BoundedQueue<int> q(3, 2);
+    EXPECT_TRUE(q.try_push(1));
+    EXPECT_TRUE(q.try_push(2));
+    EXPECT_TRUE(q.try_push(3));
+    EXPECT_FALSE(q.try_push(4)) << "a sample beyond the capacity is dropped";
+    EXPECT_TRUE(q.try_push(100, true)) << "a control message is not";
+    EXPECT_FALSE(q.try_push(5));
+    EXPECT_TRUE(q.try_push(101, true));
+    EXPECT_FALSE(q.try_push(102, true)) << "the reserve is bounded too";
+    std::deque<int> out;
+    q.pop_all(out, std::chrono::milliseconds(0));
+    EXPECT_EQ(out, (std::deque<int>{1, 2, 3, 100, 101}));
+    EXPECT_TRUE(q.try_push(6));
+}
 
 TEST(Plausibility, GoodSamplesPass) {
     EXPECT_EQ(implausible(imu_msg("A", 1)), "");

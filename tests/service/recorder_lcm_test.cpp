@@ -77,6 +77,51 @@ TEST_F(RecorderLcm, StoresEveryMessageAndQueuesAJobOnClose) {
     EXPECT_EQ(list[0].state, storage::JobState::Queued);
 }
 
+// A flood of samples fills the writer's queue (capacity 1, most samples are dropped); 20
+// missions of other platforms opened and closed in the middle of the flood all arrive (their
+// mission_t use the room kept for control), and close by their CLOSE, not by the idle timer.
+TEST_F(RecorderLcm, ControlMessagesAreNeverDroppedByAFullQueue) {
+    RecorderConfig config;
+    config.queue_capacity = 1;
+    config.auto_close_after = std::chrono::hours(1);
+    auto rec = start_recorder(config);
+    pub_.send("GEOTRAJ_MISSION", mission_msg("flood", "P9", geotraj::mission_t::OPEN));
+    ASSERT_TRUE(wait_until([&] { return rec->stats().missions_opened == 1; }, 5s));
+    constexpr int kMissions = 20;
+    // "m7", "Q7": appended to a string, as GCC 12 warns wrongly (-Wrestrict) on literal + to_string
+    const auto name = [](const char *prefix, int64_t k) { return std::string(prefix).append(std::to_string(k)); };
+    constexpr int64_t kImu = 4000;
+    for (int64_t i = 0; i < kImu; ++i) {
+        pub_.send("GEOTRAJ_IMU", imu_msg("P9", i));
+        const int64_t k = i / 100;
+        if (k < kMissions && i % 100 == 50) {
+            pub_.send("GEOTRAJ_MISSION", mission_msg(name("m", k), name("Q", k), geotraj::mission_t::OPEN));
+        } else if (k < kMissions && i % 100 == 80) {
+            pub_.send("GEOTRAJ_MISSION",
+                      mission_msg(name("m", k), name("Q", k), geotraj::mission_t::CLOSE, kT0 + 1'000'000 + k));
+        }
+    }
+    ASSERT_TRUE(wait_until([&] { return rec->stats().missions_closed == kMissions; }, 10s))
+        << rec->stats().missions_opened << " opened, " << rec->stats().missions_closed << " closed";
+    rec->stop(); // the writer has committed everything it took
+    const RecorderStats s = rec->stats();
+    std::printf("queue capacity 1: %lld IMU received, %lld stored, %lld dropped as queue full; %d missions opened "
+                "and closed in the flood\n",
+                static_cast<long long>(s.imu_received), static_cast<long long>(s.imu_stored),
+                static_cast<long long>(s.rejected_queue_full), kMissions);
+    EXPECT_GT(s.rejected_queue_full, 0) << "the queue was full";
+    EXPECT_EQ(s.imu_stored + s.rejected_queue_full, s.imu_received);
+    EXPECT_EQ(s.missions_opened, kMissions + 1);
+    storage::Database db(db_path_);
+    storage::MissionRepo missions(db);
+    for (int k = 0; k < kMissions; ++k) {
+        const auto m = missions.find_by_name(name("m", k));
+        ASSERT_TRUE(m) << k;
+        EXPECT_EQ(m->state, storage::MissionState::Closed);
+        EXPECT_EQ(m->closed_utime, kT0 + 1'000'000 + k) << "closed by its CLOSE message";
+    }
+}
+
 TEST_F(RecorderLcm, BadInputIsCountedByReasonAndNeverStored) {
     auto rec = start_recorder();
     std::mt19937 rng(12345);
