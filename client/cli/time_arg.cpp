@@ -91,6 +91,26 @@ void expect(std::string_view text, size_t pos, char c, std::string_view whole) {
     }
 }
 
+// µs on the GPS time scale of a civil date and time of day (whole seconds `second`, checked by
+// the caller, and `micros`), `offset_min` minutes ahead of UTC; on the UTC scale (with the leap
+// seconds since 1980) when `utc`, else already on the GPS scale. Throws std::runtime_error
+// "no such date or time of day" or "before the GPS epoch 1980-01-06".
+int64_t civil_to_utime(int year, int month, int day, int hour, int minute, int64_t second, int64_t micros,
+                       int offset_min, bool utc) {
+    const int64_t days = days_from_civil(year, month, day);
+    const Civil back = civil_from_days(days);
+    if (month < 1 || month > 12 || back.m != month || back.d != day || hour < 0 || hour > 23 || minute < 0 ||
+        minute > 59) {
+        throw std::runtime_error("no such date or time of day");
+    }
+    const int64_t unix_s = days * 86400 + hour * 3600 + minute * 60 + second - int64_t{offset_min} * 60;
+    if (unix_s < kGpsEpochUnixS) {
+        throw std::runtime_error("before the GPS epoch 1980-01-06");
+    }
+    const int64_t gps_s = unix_s - kGpsEpochUnixS + (utc ? gps_minus_utc_s(unix_s) : 0);
+    return gps_s * nav::kMicrosPerSecond + micros;
+}
+
 int64_t parse_iso_utc(std::string_view text) {
     const int year = digits(text, 0, 4, text);
     expect(text, 4, '-', text);
@@ -134,36 +154,25 @@ int64_t parse_iso_utc(std::string_view text) {
     if (pos != text.size()) {
         bad_time(text, "unexpected '" + std::string(text.substr(pos)) + "' after the time");
     }
-    const int64_t days = days_from_civil(year, month, day);
-    const Civil back = civil_from_days(days);
-    if (month < 1 || month > 12 || back.m != month || back.d != day || hour > 23 || minute > 59 || second > 59) {
+    if (second > 59) {
         bad_time(text, "no such date or time of day");
     }
-    const int64_t unix_s = days * 86400 + hour * 3600 + minute * 60 + second - int64_t{offset_min} * 60;
-    if (unix_s < kGpsEpochUnixS) {
-        bad_time(text, "before the GPS epoch 1980-01-06");
+    try {
+        return civil_to_utime(year, month, day, hour, minute, second, micros, offset_min, true);
+    } catch (const std::runtime_error &e) {
+        bad_time(text, e.what());
     }
-    const int64_t gps_s = unix_s - kGpsEpochUnixS + gps_minus_utc_s(unix_s);
-    return gps_s * nav::kMicrosPerSecond + micros;
 }
 
 } // namespace
 
 int64_t calendar_to_utime(int year, int month, int day, int hour, int minute, double second, bool utc) {
-    const int64_t days = days_from_civil(year, month, day);
-    const Civil back = civil_from_days(days);
-    if (month < 1 || month > 12 || back.m != month || back.d != day || hour < 0 || hour > 23 || minute < 0 ||
-        minute > 59 || !(second >= 0.0 && second < 61.0)) {
+    if (!(second >= 0.0 && second < 61.0)) {
         throw std::runtime_error("no such date or time of day");
     }
     const int64_t whole_s = static_cast<int64_t>(std::floor(second));
     const int64_t micros = std::llround((second - static_cast<double>(whole_s)) * 1e6);
-    const int64_t unix_s = days * 86400 + hour * 3600 + minute * 60 + whole_s;
-    if (unix_s < kGpsEpochUnixS) {
-        throw std::runtime_error("before the GPS epoch 1980-01-06");
-    }
-    const int64_t gps_s = unix_s - kGpsEpochUnixS + (utc ? gps_minus_utc_s(unix_s) : 0);
-    return gps_s * nav::kMicrosPerSecond + micros;
+    return civil_to_utime(year, month, day, hour, minute, whole_s, micros, 0, utc);
 }
 
 int gps_minus_utc_s(int64_t unix_s) {

@@ -19,7 +19,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -78,10 +77,8 @@ int run_events(const EventsOptions &o) {
     if (o.layout == "photogrammetry" && !grid) {
         throw std::runtime_error("--layout photogrammetry needs --crs: image orientations go in a projected CRS");
     }
-    if (frame && !o.out_path.empty() &&
-        std::filesystem::weakly_canonical(prj_path_for(o.out_path)) == std::filesystem::weakly_canonical(o.out_path)) {
-        throw std::runtime_error("the .prj file of the CRS would overwrite " + o.out_path +
-                                 ": give the CSV another extension");
+    if (frame && !o.out_path.empty()) {
+        check_prj_path(o.out_path);
     }
     const std::vector<EventTime> events = read_event_times(o.times_path, o.gps_week);
     const std::unique_ptr<storage::Database> db = open_database(o.db);

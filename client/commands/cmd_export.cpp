@@ -190,10 +190,8 @@ int run_export(const ExportOptions &o) {
              : format == Format::Geojson ? "GeoJSON is WGS84 longitude, latitude and ellipsoidal height (RFC 7946)"
                                          : "KML is WGS84 longitude, latitude and EGM96 height (OGC KML 2.2)"));
     }
-    if (frame &&
-        std::filesystem::weakly_canonical(prj_path_for(o.out_path)) == std::filesystem::weakly_canonical(o.out_path)) {
-        throw std::runtime_error("the .prj file of the CRS would overwrite " + o.out_path +
-                                 ": give the CSV another extension");
+    if (frame) {
+        check_prj_path(o.out_path);
     }
     const std::unique_ptr<storage::Database> db = open_database(o.db);
     const storage::MissionRow mission = find_mission(*db, o.mission);

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 
 namespace geotraj::client {
 
@@ -27,6 +28,13 @@ std::optional<MapFrame> map_frame_of(const MapFrameSpec &spec) {
 
 std::string prj_path_for(const std::string &out_path) {
     return std::filesystem::path(out_path).replace_extension(".prj").string();
+}
+
+void check_prj_path(const std::string &out_path) {
+    if (std::filesystem::weakly_canonical(prj_path_for(out_path)) == std::filesystem::weakly_canonical(out_path)) {
+        throw std::runtime_error("the .prj file of the CRS would overwrite " + out_path +
+                                 ": give the CSV another extension");
+    }
 }
 
 std::string write_prj(const MapFrame &frame, const std::string &out_path) {

@@ -19,6 +19,10 @@ std::optional<MapFrame> map_frame_of(const MapFrameSpec &spec);
 // The .prj file beside an output: its path with the extension replaced by .prj.
 std::string prj_path_for(const std::string &out_path);
 
+// Throws std::runtime_error when the .prj file would be the output itself (an output named
+// *.prj), before anything is written.
+void check_prj_path(const std::string &out_path);
+
 // Writes the frame's WKT to prj_path_for(out_path) under a temporary name, renamed when
 // complete; returns its path. Throws std::runtime_error "cannot write FILE: reason".
 std::string write_prj(const MapFrame &frame, const std::string &out_path);

@@ -9,9 +9,12 @@
 
 namespace geotraj::client {
 
+namespace {
+constexpr double kRadToDeg = 180.0 / M_PI;
+} // namespace
+
 std::string events_csv_row(int event_number, const EventTime &event, const InterpolatedPose &imu_pose,
                            const ExteriorOrientation &eo, double height_m) {
-    constexpr double kRadToDeg = 180.0 / M_PI;
     const GpsWeekSow g = gps_week_sow(event.utime);
     const Eigen::Vector3d sp = imu_pose.std_pos_ned_m, sa = imu_pose.std_rpy_rad * kRadToDeg;
     char buf[768];
@@ -58,7 +61,6 @@ GridEvent grid_event(const InterpolatedPose &imu_pose, const ExteriorOrientation
 
 std::string events_grid_csv_row(int event_number, const EventTime &event, const ExteriorOrientation &eo,
                                 const GridEvent &grid) {
-    constexpr double kRadToDeg = 180.0 / M_PI;
     const GpsWeekSow g = gps_week_sow(event.utime);
     const Eigen::Vector3d so = grid.std_opk_rad * kRadToDeg;
     char buf[768];
@@ -74,7 +76,6 @@ std::string events_grid_csv_row(int event_number, const EventTime &event, const 
 }
 
 std::string events_photogrammetry_csv_row(int event_number, const EventTime &event, const GridEvent &grid) {
-    constexpr double kRadToDeg = 180.0 / M_PI;
     const Eigen::Vector3d so = grid.std_opk_rad * kRadToDeg;
     char buf[512];
     std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f", grid.map.easting_m,

@@ -37,17 +37,9 @@ std::vector<nav::DgpsFix> read_gnss_text(const std::string &path, std::optional<
         const int line_no = row.line_no;
         nav::DgpsFix f;
         f.utime = clock.utime(v[0], line_no);
-        if (previous != nullptr && f.utime <= fixes.back().utime) {
-            if (f.utime == fixes.back().utime && v == previous->values) {
-                ++r.duplicates_dropped; // a record written twice
-                continue;
-            }
-            throw line_error(path, line_no,
-                             "time " + format_number(v[0]) +
-                                 (f.utime == fixes.back().utime
-                                      ? " repeats line " + std::to_string(previous->line_no) + " with other values"
-                                      : " goes back from " + format_number(previous->values[0]) + " on line " +
-                                            std::to_string(previous->line_no)));
+        if (previous != nullptr && !follows_in_time(path, row, f.utime, *previous, fixes.back().utime)) {
+            ++r.duplicates_dropped; // a record written twice
+            continue;
         }
         previous = &row;
         if (std::abs(v[1]) > 90.0) {

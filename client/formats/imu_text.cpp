@@ -39,17 +39,9 @@ std::vector<nav::ImuSample> read_imu_text(const std::string &path, std::optional
         const std::vector<double> &v = row.values;
         nav::ImuSample s;
         s.utime = clock.utime(v[0], row.line_no);
-        if (previous != nullptr && s.utime <= imu.back().utime) {
-            if (s.utime == imu.back().utime && v == previous->values) {
-                ++r.duplicates_dropped; // a record written twice
-                continue;
-            }
-            throw line_error(path, row.line_no,
-                             "time " + format_number(v[0]) +
-                                 (s.utime == imu.back().utime
-                                      ? " repeats line " + std::to_string(previous->line_no) + " with other values"
-                                      : " goes back from " + format_number(previous->values[0]) + " on line " +
-                                            std::to_string(previous->line_no)));
+        if (previous != nullptr && !follows_in_time(path, row, s.utime, *previous, imu.back().utime)) {
+            ++r.duplicates_dropped; // a record written twice
+            continue;
         }
         s.dtheta_b = {v[1], v[2], v[3]};
         s.dvel_b = {v[4], v[5], v[6]};

@@ -24,7 +24,9 @@ std::string describe_counts(const std::vector<int> &counts) {
     return s;
 }
 
-double parse_token(std::string_view token, const std::string &path, int line_no) {
+} // namespace
+
+double parse_number(std::string_view token, const std::string &path, int line_no) {
     std::string_view digits = token;
     if (digits.size() > 1 && digits.front() == '+') {
         digits.remove_prefix(1); // from_chars does not take a leading '+'
@@ -40,10 +42,24 @@ double parse_token(std::string_view token, const std::string &path, int line_no)
     return v;
 }
 
-} // namespace
-
 std::runtime_error line_error(const std::string &path, int line_no, const std::string &what) {
     return std::runtime_error(path + ":" + std::to_string(line_no) + ": " + what);
+}
+
+bool follows_in_time(const std::string &path, const TextRow &row, int64_t utime, const TextRow &previous,
+                     int64_t previous_utime) {
+    if (utime > previous_utime) {
+        return true;
+    }
+    if (utime == previous_utime && row.values == previous.values) {
+        return false;
+    }
+    throw line_error(path, row.line_no,
+                     "time " + format_number(row.values[0]) +
+                         (utime == previous_utime
+                              ? " repeats line " + std::to_string(previous.line_no) + " with other values"
+                              : " goes back from " + format_number(previous.values[0]) + " on line " +
+                                    std::to_string(previous.line_no)));
 }
 
 std::string format_number(double v) {
@@ -79,7 +95,7 @@ std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vecto
                 ++i;
             }
             if (i > start) {
-                row.values.push_back(parse_token(rest.substr(start, i - start), path, line_no));
+                row.values.push_back(parse_number(rest.substr(start, i - start), path, line_no));
             }
         }
         if (row.values.empty()) {

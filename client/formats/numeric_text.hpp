@@ -2,8 +2,10 @@
 // '#' starts a comment, blank lines are skipped. Every error names the file and the line.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace geotraj::client {
@@ -17,6 +19,18 @@ struct TextRow {
 // as many as the first one. Throws std::runtime_error: "cannot open FILE: reason",
 // "FILE: no data", "FILE:12: expected 7 numbers, found 6", "FILE:12: not a number: 'abc'".
 std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vector<int> &column_counts);
+
+// Whether `row` (its time `utime`, its first value the time as written) may follow `previous`
+// (time `previous_utime`) in a file of rows in time order: true when it is later, false when
+// it repeats the previous row exactly (a record written twice, to be dropped and counted).
+// Throws "FILE:LINE: time T repeats line P with other values" or "... goes back from T' on
+// line P".
+bool follows_in_time(const std::string &path, const TextRow &row, int64_t utime, const TextRow &previous,
+                     int64_t previous_utime);
+
+// One number of a text file (a leading '+' allowed). Throws "FILE:LINE: not a number: 'abc'" or
+// "FILE:LINE: not a finite number: '1e999'".
+double parse_number(std::string_view token, const std::string &path, int line_no);
 
 // "FILE:LINE: what", the form of every error about one line of an input file.
 std::runtime_error line_error(const std::string &path, int line_no, const std::string &what);

@@ -41,16 +41,6 @@ std::string lower(std::string s) {
 // A column name without its unit: "sdn(m)" -> "sdn".
 std::string column_key(const std::string &name) { return lower(name.substr(0, name.find('('))); }
 
-double number(const std::string &token, const std::string &path, int line_no) {
-    double v = 0.0;
-    const char *begin = token.data() + (token.size() > 1 && token[0] == '+' ? 1 : 0);
-    const auto [ptr, ec] = std::from_chars(begin, token.data() + token.size(), v);
-    if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(v)) {
-        throw line_error(path, line_no, "not a finite number: '" + token + "'");
-    }
-    return v;
-}
-
 int integer(const std::string &text, const std::string &whole, const std::string &path, int line_no) {
     int v = 0;
     const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
@@ -71,7 +61,7 @@ int64_t calendar_utime(const std::string &date, const std::string &time, bool ut
         return calendar_to_utime(
             integer(date.substr(0, 4), whole, path, line_no), integer(date.substr(5, 2), whole, path, line_no),
             integer(date.substr(8, 2), whole, path, line_no), integer(time.substr(0, 2), whole, path, line_no),
-            integer(time.substr(3, 2), whole, path, line_no), number(time.substr(6), path, line_no), utc);
+            integer(time.substr(3, 2), whole, path, line_no), parse_number(time.substr(6), path, line_no), utc);
     } catch (const std::runtime_error &e) {
         const std::string what = e.what();
         if (what.rfind(path + ":", 0) == 0) {
@@ -79,6 +69,12 @@ int64_t calendar_utime(const std::string &date, const std::string &time, bool ut
         }
         throw line_error(path, line_no, "bad time '" + whole + "': " + what);
     }
+}
+
+// The '%' line that names the columns (of a latitude/longitude, ECEF or ENU solution).
+bool is_column_header(const std::string &line) {
+    return line.find("latitude(") != std::string::npos || line.find("x-ecef(") != std::string::npos ||
+           line.find("e-baseline(") != std::string::npos;
 }
 
 // The covariance element RTKLIB writes as sign(c) sqrt(|c|).
@@ -152,8 +148,7 @@ bool looks_like_rtklib_pos(const std::string &path) {
         if (line[0] != '%') {
             return false;
         }
-        if (line.find("latitude(") != std::string::npos || line.find("x-ecef(") != std::string::npos ||
-            line.find("e-baseline(") != std::string::npos) {
+        if (is_column_header(line)) {
             return true;
         }
     }
@@ -168,7 +163,8 @@ std::vector<nav::DgpsFix> read_rtklib_pos(const std::string &path, GnssHeights h
     RtklibReport r;
     std::optional<Columns> columns;
     std::string header;
-    std::optional<MapFrame> geoid;
+    bool header_done = false;
+    std::optional<MapFrame> geoid; // made when the heights are above the geoid
     std::vector<nav::DgpsFix> fixes;
     std::vector<std::string> previous_tokens;
     int previous_line = 0;
@@ -183,8 +179,7 @@ std::vector<nav::DgpsFix> read_rtklib_pos(const std::string &path, GnssHeights h
         }
         if (line[0] == '%') {
             header += lower(line) + "\n";
-            if (line.find("latitude(") != std::string::npos || line.find("x-ecef(") != std::string::npos ||
-                line.find("e-baseline(") != std::string::npos) {
+            if (is_column_header(line)) {
                 columns = parse_column_header(line, path, line_no);
             }
             continue;
@@ -192,7 +187,8 @@ std::vector<nav::DgpsFix> read_rtklib_pos(const std::string &path, GnssHeights h
         if (!columns) {
             throw line_error(path, line_no, "data before the column header ('%  GPST  latitude(deg) ...')");
         }
-        if (!geoid) { // the header is complete: which heights?
+        if (!header_done) { // the first data line: which heights?
+            header_done = true;
             r.heights_above_geoid = heights == GnssHeights::Egm96 || (heights == GnssHeights::FromHeader &&
                                                                       header.find("geodetic") != std::string::npos);
             r.time_system = columns->utc ? "UTC" : "GPST";
@@ -207,7 +203,7 @@ std::vector<nav::DgpsFix> read_rtklib_pos(const std::string &path, GnssHeights h
                                  std::to_string(t.size()));
         }
         ++r.series.rows;
-        const auto col = [&](const char *key) { return number(t[columns->at.at(key)], path, line_no); };
+        const auto col = [&](const char *key) { return parse_number(t[columns->at.at(key)], path, line_no); };
         const int q = static_cast<int>(col("q"));
         if (q < 1 || q > 6) {
             ++r.per_q[0];
@@ -219,8 +215,8 @@ std::vector<nav::DgpsFix> read_rtklib_pos(const std::string &path, GnssHeights h
         } else if (columns->utc) {
             throw line_error(path, line_no, "GPS week and time of week with UTC: write GPST or a UTC calendar time");
         } else {
-            f.utime =
-                file_utime(path, line_no, integer(t[0], t[0] + " " + t[1], path, line_no), number(t[1], path, line_no));
+            f.utime = file_utime(path, line_no, integer(t[0], t[0] + " " + t[1], path, line_no),
+                                 parse_number(t[1], path, line_no));
         }
         if (!fixes.empty() && f.utime <= fixes.back().utime) {
             if (f.utime == fixes.back().utime && t == previous_tokens) {

@@ -32,9 +32,19 @@ struct ListDeleter {
 using ListPtr = std::unique_ptr<PJ_OBJ_LIST, ListDeleter>;
 
 struct FactoryDeleter {
-    PJ_CONTEXT *ctx;
     void operator()(PJ_OPERATION_FACTORY_CONTEXT *f) const { proj_operation_factory_context_destroy(f); }
 };
+using FactoryPtr = std::unique_ptr<PJ_OPERATION_FACTORY_CONTEXT, FactoryDeleter>;
+
+// The operations from source to target PROJ knows, the most accurate first, never a ballpark
+// one (a vertical ballpark leaves the ellipsoidal height unchanged and would pass it off as a
+// geoid height); `grids` says what to do with those whose grid files are not installed.
+ListPtr operations(PJ_CONTEXT *ctx, PJ *source, PJ *target, PROJ_GRID_AVAILABILITY_USE grids) {
+    const FactoryPtr factory(proj_create_operation_factory_context(ctx, nullptr));
+    proj_operation_factory_context_set_grid_availability_use(ctx, factory.get(), grids);
+    proj_operation_factory_context_set_allow_ballpark_transformations(ctx, factory.get(), 0);
+    return ListPtr(proj_create_operations(ctx, source, target, factory.get()));
+}
 
 std::string pj_name(const PJ *obj) {
     const char *n = proj_get_name(obj);
@@ -97,11 +107,7 @@ void check_axes(PJ_CONTEXT *ctx, PJ *horizontal, const std::string &text) {
 
 // The grid files the best operation between two CRSs would need, those not installed.
 std::vector<std::string> missing_grids(PJ_CONTEXT *ctx, PJ *source, PJ *target) {
-    std::unique_ptr<PJ_OPERATION_FACTORY_CONTEXT, FactoryDeleter> factory(
-        proj_create_operation_factory_context(ctx, nullptr), FactoryDeleter{ctx});
-    proj_operation_factory_context_set_grid_availability_use(ctx, factory.get(), PROJ_GRID_AVAILABILITY_IGNORED);
-    proj_operation_factory_context_set_allow_ballpark_transformations(ctx, factory.get(), 0);
-    ListPtr ops(proj_create_operations(ctx, source, target, factory.get()));
+    const ListPtr ops = operations(ctx, source, target, PROJ_GRID_AVAILABILITY_IGNORED);
     std::vector<std::string> grids;
     if (!ops || proj_list_get_count(ops.get()) == 0) {
         return grids;
@@ -213,14 +219,9 @@ MapFrame::MapFrame(const MapFrameSpec &spec) : impl_(std::make_unique<Impl>()) {
         }
     }
 
-    // The most accurate operation whose grids are installed; no ballpark (a vertical ballpark
-    // leaves the ellipsoidal height unchanged and would pass it off as a geoid height).
-    std::unique_ptr<PJ_OPERATION_FACTORY_CONTEXT, FactoryDeleter> factory(
-        proj_create_operation_factory_context(ctx, nullptr), FactoryDeleter{ctx});
-    proj_operation_factory_context_set_grid_availability_use(ctx, factory.get(),
-                                                             PROJ_GRID_AVAILABILITY_DISCARD_OPERATION_IF_MISSING_GRID);
-    proj_operation_factory_context_set_allow_ballpark_transformations(ctx, factory.get(), 0);
-    ListPtr ops(proj_create_operations(ctx, source.get(), m.target.get(), factory.get()));
+    // The most accurate operation whose grids are installed.
+    const ListPtr ops =
+        operations(ctx, source.get(), m.target.get(), PROJ_GRID_AVAILABILITY_DISCARD_OPERATION_IF_MISSING_GRID);
     if (!ops || proj_list_get_count(ops.get()) == 0) {
         const std::vector<std::string> grids = missing_grids(ctx, source.get(), m.target.get());
         if (!grids.empty()) {
