@@ -50,3 +50,11 @@ engine:
   # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
   # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.
   gnss_time_offset_ms: 0
+  # IMU gaps up to this long are bridged; a longer one starts a new arc with fresh initial
+  # values, s.
+  max_imu_gap_s: 1
+  # Multipliers of the std of float, code-differential (FIX_DGPS) and single-point fixes;
+  # fixed fixes keep theirs, FIX_NONE is never used.
+  dgps_std_scale_float: 1
+  dgps_std_scale_dgps: 1
+  dgps_std_scale_single: 1

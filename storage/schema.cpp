@@ -188,9 +188,29 @@ ALTER TABLE missions ADD COLUMN imu_missing_by_seq INTEGER NOT NULL DEFAULT 0 CH
 ALTER TABLE missions ADD COLUMN dgps_missing_by_seq INTEGER NOT NULL DEFAULT 0 CHECK (dgps_missing_by_seq >= 0);
 )sql";
 
-constexpr std::array<Migration, 2> kMigrations = {{
+// Version 3: per solution, what the adjustment found in its input (storage::SolutionInputRow):
+// IMU gaps bridged and too long to bridge, the IMU clock against its time stamps, the DGPS
+// fixes used by type and those not used. NULL in solutions stored before (nothing was
+// counted then) and in failed ones; all set or all NULL.
+constexpr std::string_view kSchemaV3 = R"sql(
+ALTER TABLE solutions ADD COLUMN imu_gaps_bridged INTEGER CHECK (imu_gaps_bridged >= 0);
+ALTER TABLE solutions ADD COLUMN imu_gap_breaks INTEGER CHECK (imu_gap_breaks >= 0);
+ALTER TABLE solutions ADD COLUMN imu_gap_longest_s REAL;
+ALTER TABLE solutions ADD COLUMN imu_gap_total_s REAL;
+ALTER TABLE solutions ADD COLUMN imu_clock_ppm REAL;
+ALTER TABLE solutions ADD COLUMN imu_clock_corrected INTEGER CHECK (imu_clock_corrected IN (0, 1));
+ALTER TABLE solutions ADD COLUMN dgps_fixed INTEGER CHECK (dgps_fixed >= 0);
+ALTER TABLE solutions ADD COLUMN dgps_float INTEGER CHECK (dgps_float >= 0);
+ALTER TABLE solutions ADD COLUMN dgps_code INTEGER CHECK (dgps_code >= 0);
+ALTER TABLE solutions ADD COLUMN dgps_single INTEGER CHECK (dgps_single >= 0);
+ALTER TABLE solutions ADD COLUMN dgps_no_position INTEGER CHECK (dgps_no_position >= 0);
+ALTER TABLE solutions ADD COLUMN dgps_outside_imu INTEGER CHECK (dgps_outside_imu >= 0);
+)sql";
+
+constexpr std::array<Migration, 3> kMigrations = {{
     {"create the geotraj schema (version 1)", kSchemaV1},
     {"missions count the samples missing by sequence number (version 2)", kSchemaV2},
+    {"solutions say what the adjustment found in its input (version 3)", kSchemaV3},
 }};
 
 static_assert(kMigrations.size() == kSchemaVersion, "kSchemaVersion must equal the number of migration steps");

@@ -15,6 +15,24 @@ enum class SolutionStatus { Ok, Failed };
 std::string_view to_string(SolutionStatus status);           // "ok", "failed"
 SolutionStatus parse_solution_status(std::string_view name); // throws Error for an unknown name
 
+// What the adjustment found in and did with its input (adjust::PreparedInput).
+struct SolutionInputRow {
+    int64_t imu_gaps_bridged = 0;     // IMU gaps interpolated
+    int64_t imu_gap_breaks = 0;       // IMU gaps too long to bridge: a new arc after each
+    double imu_gap_longest_s = 0.0;   // longest time without IMU samples
+    double imu_gap_total_s = 0.0;     // all the time without IMU samples
+    double imu_clock_ppm = 0.0;       // the IMU's own intervals against its time stamps
+    bool imu_clock_corrected = false; // the intervals were rescaled to the time stamps
+    int64_t dgps_fixed = 0;           // fixes used, by geotraj.dgps_t FIX_*
+    int64_t dgps_float = 0;
+    int64_t dgps_code = 0; // FIX_DGPS
+    int64_t dgps_single = 0;
+    int64_t dgps_no_position = 0; // FIX_NONE records, never used
+    int64_t dgps_outside_imu = 0; // fixes outside the IMU data, not used
+
+    bool operator==(const SolutionInputRow &) const = default;
+};
+
 // Doubles that are not known are NaN (stored as NULL).
 struct SolutionRow {
     int64_t id = 0;
@@ -35,6 +53,8 @@ struct SolutionRow {
     std::array<double, 3> residual_rms_ned_m{};
     std::array<double, 3> lever_arm_m{}; // antenna minus IMU centre, body FRD
     double processing_time_s = 0.0;
+    // nullopt for a failed solution and for solutions stored before schema version 3
+    std::optional<SolutionInputRow> input;
 
     bool operator==(const SolutionRow &) const = default;
 };

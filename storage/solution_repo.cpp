@@ -14,7 +14,11 @@ namespace {
 #define SOLUTION_COLUMNS                                                                                               \
     "id, mission_id, job_id, status, message, created_utime, imu_samples, imu_missing, dgps_epochs, dgps_rejected,"    \
     " trajectory_epochs, iterations, converged, sigma0, global_test_passed, residual_rms_n_m, residual_rms_e_m,"       \
-    " residual_rms_d_m, lever_arm_x_m, lever_arm_y_m, lever_arm_z_m, processing_time_s"
+    " residual_rms_d_m, lever_arm_x_m, lever_arm_y_m, lever_arm_z_m, processing_time_s, " INPUT_COLUMNS
+
+#define INPUT_COLUMNS                                                                                                  \
+    "imu_gaps_bridged, imu_gap_breaks, imu_gap_longest_s, imu_gap_total_s, imu_clock_ppm, imu_clock_corrected,"        \
+    " dgps_fixed, dgps_float, dgps_code, dgps_single, dgps_no_position, dgps_outside_imu"
 
 #define EPOCH_COLUMNS                                                                                                  \
     "utime, lat_rad, lon_rad, h_m, vel_n_mps, vel_e_mps, vel_d_mps, roll_rad, pitch_rad, yaw_rad, std_n_m, std_e_m,"   \
@@ -42,6 +46,22 @@ SolutionRow decode_solution(const Statement &st) {
     s.residual_rms_ned_m = {st.real(15), st.real(16), st.real(17)};
     s.lever_arm_m = {st.real(18), st.real(19), st.real(20)};
     s.processing_time_s = st.real(21);
+    if (!st.is_null(22)) {
+        SolutionInputRow in;
+        in.imu_gaps_bridged = st.int64(22);
+        in.imu_gap_breaks = st.int64(23);
+        in.imu_gap_longest_s = st.real(24);
+        in.imu_gap_total_s = st.real(25);
+        in.imu_clock_ppm = st.real(26);
+        in.imu_clock_corrected = st.boolean(27);
+        in.dgps_fixed = st.int64(28);
+        in.dgps_float = st.int64(29);
+        in.dgps_code = st.int64(30);
+        in.dgps_single = st.int64(31);
+        in.dgps_no_position = st.int64(32);
+        in.dgps_outside_imu = st.int64(33);
+        s.input = in;
+    }
     return s;
 }
 
@@ -75,8 +95,9 @@ int64_t SolutionRepo::store(const SolutionRow &summary, const EpochSource &epoch
             "INSERT INTO solutions (mission_id, job_id, status, message, created_utime, imu_samples, imu_missing,"
             " dgps_epochs, dgps_rejected, trajectory_epochs, iterations, converged, sigma0, global_test_passed,"
             " residual_rms_n_m, residual_rms_e_m, residual_rms_d_m, lever_arm_x_m, lever_arm_y_m, lever_arm_z_m,"
-            " processing_time_s)"
-            " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, 0, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20)",
+            " processing_time_s, " INPUT_COLUMNS ")"
+            " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, 0, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20,"
+            " ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29, ?30, ?31, ?32)",
             "insert solution");
         StatementReset reset(st);
         st.bind(1, summary.mission_id);
@@ -99,6 +120,24 @@ int64_t SolutionRepo::store(const SolutionRow &summary, const EpochSource &epoch
         bind3(st, 14, summary.residual_rms_ned_m);
         bind3(st, 17, summary.lever_arm_m);
         st.bind(20, summary.processing_time_s);
+        if (const auto &in = summary.input) {
+            st.bind(21, in->imu_gaps_bridged);
+            st.bind(22, in->imu_gap_breaks);
+            st.bind(23, in->imu_gap_longest_s);
+            st.bind(24, in->imu_gap_total_s);
+            st.bind(25, in->imu_clock_ppm);
+            st.bind(26, in->imu_clock_corrected);
+            st.bind(27, in->dgps_fixed);
+            st.bind(28, in->dgps_float);
+            st.bind(29, in->dgps_code);
+            st.bind(30, in->dgps_single);
+            st.bind(31, in->dgps_no_position);
+            st.bind(32, in->dgps_outside_imu);
+        } else {
+            for (int i = 21; i <= 32; ++i) {
+                st.bind_null(i);
+            }
+        }
         try {
             st.run();
         } catch (const Error &e) {

@@ -9,6 +9,7 @@
 #include "client/cli/time_arg.hpp"
 #include "client/commands/command.hpp"
 #include "client/report/display_units.hpp"
+#include "client/report/input_figures.hpp"
 #include "client/report/std_statistics.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"
@@ -134,6 +135,7 @@ nlohmann::ordered_json show_json(const ShownSolution &v) {
     sj["rejected_epochs_utime"] = v.rejected_utimes;
     sj["lever_arm_m"] = array_json(s.lever_arm_m);
     sj["processing_time_s"] = number_or_null(s.processing_time_s);
+    sj["input_figures"] = s.input ? input_figures_json(input_figures(*s.input)) : nullptr;
     j["solution"] = std::move(sj);
     nlohmann::ordered_json errors = nlohmann::ordered_json::array();
     for (const storage::SensorErrorRow &r : v.sensor_errors) {
@@ -183,6 +185,11 @@ void print_text(const ShownSolution &v) {
         std::printf("input: %lld IMU samples (%lld missing, bridged), %lld DGPS epochs; %lld trajectory epochs\n",
                     static_cast<long long>(s.imu_samples), static_cast<long long>(s.imu_missing),
                     static_cast<long long>(s.dgps_epochs), static_cast<long long>(s.trajectory_epochs));
+        if (s.input) {
+            for (const std::string &line : input_figure_lines(input_figures(*s.input))) {
+                std::printf("  %s\n", line.c_str());
+            }
+        }
         std::printf("iterations: %d, converged: %s\n", s.iterations, s.converged ? "yes" : "NO");
         std::printf("sigma0: %s; global test: %s\n", num(s.sigma0, "%.4f").c_str(),
                     !s.global_test_passed ? "not made" : (*s.global_test_passed ? "passed" : "FAILED"));

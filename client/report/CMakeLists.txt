@@ -5,6 +5,7 @@
 add_library(geotraj_client_report
     adjust_report.cpp
     display_units.cpp
+    input_figures.cpp
     html_report.cpp
     report_data.cpp
     series_thinning.cpp

@@ -1,6 +1,7 @@
 #include "client/report/adjust_report.hpp"
 
 #include "client/report/display_units.hpp"
+#include "client/report/input_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,8 +37,11 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
     out += printf_string("input: %lld IMU samples, %d DGPS epochs\n", static_cast<long long>(s.imu_samples),
                          s.dgps_epochs);
     if (s.imu_missing > 0) {
-        out += printf_string("  %lld IMU samples missing in %zu gaps, bridged by interpolation\n",
-                             static_cast<long long>(s.imu_missing), s.imu_gaps.size());
+        out += printf_string("  %lld IMU samples missing, bridged by interpolation\n",
+                             static_cast<long long>(s.imu_missing));
+    }
+    for (const std::string &line : input_figure_lines(s.input)) {
+        out += "  " + line + "\n";
     }
     out += printf_string("model: %d arcs, %d unknowns, sensor errors %s, initial values from %s\n", s.arcs, s.unknowns,
                          adjust::to_string(config.sensor_errors).c_str(), s.alignment_method.c_str());
@@ -101,9 +105,13 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
     j["alignment_method"] = s.alignment_method;
     nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
     for (const adjust::ImuGap &g : s.imu_gaps) {
-        gaps.push_back({{"after_utime_us", g.after_utime}, {"missing", g.missing}});
+        gaps.push_back({{"after_utime_us", g.after_utime},
+                        {"missing", g.missing},
+                        {"duration_s", g.duration_s},
+                        {"bridged", g.bridged}});
     }
     j["imu"] = {{"samples", s.imu_samples}, {"missing", s.imu_missing}, {"gaps", gaps}};
+    j["input_figures"] = input_figures_json(s.input);
     j["dgps"] = {{"epochs", s.dgps_epochs},
                  {"rejected", s.dgps_rejected},
                  {"residual_rms_ned_m", vector_json(s.residual_rms_ned_m)}};

@@ -3,6 +3,7 @@
 #include "client/cli/time_arg.hpp"
 #include "client/formats/html_escape.hpp"
 #include "client/report/display_units.hpp"
+#include "client/report/input_figures.hpp"
 #include "client/report/series_thinning.hpp"
 #include "client/report/svg_plot.hpp"
 #include "service/nav/time.hpp"
@@ -146,6 +147,12 @@ std::string summary_tables(const ReportData &d) {
     sol.row("IMU samples missing (bridged)", std::to_string(s.imu_missing));
     sol.row("DGPS epochs used", std::to_string(s.dgps_epochs));
     sol.row("DGPS epochs rejected", std::to_string(s.dgps_rejected));
+    if (s.input) {
+        for (const std::string &line : input_figure_lines(input_figures(*s.input))) {
+            const std::size_t colon = line.find(": ");
+            sol.row(html_escape(line.substr(0, colon)), html_escape(line.substr(colon + 2)));
+        }
+    }
     sol.row("trajectory epochs", std::to_string(s.trajectory_epochs));
     if (d.epochs > 0) {
         sol.row("trajectory from", html_escape(time_text(d.first_utime)));

@@ -107,6 +107,9 @@ std::vector<std::string> setting_keys() {
             "scale_prior_ppm",
             "lever_arm_prior_m",
             "dgps_std_scale",
+            "dgps_std_scale_single",
+            "dgps_std_scale_dgps",
+            "dgps_std_scale_float",
             "use_dgps_velocity",
             "global_test_alpha",
             "outlier_alpha",
@@ -167,6 +170,12 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.lever_arm_prior_m = parse_double(key, value);
     } else if (key == "dgps_std_scale") {
         c.dgps_std_scale = parse_double(key, value);
+    } else if (key == "dgps_std_scale_single") {
+        c.dgps_std_scale_single = parse_double(key, value);
+    } else if (key == "dgps_std_scale_dgps") {
+        c.dgps_std_scale_dgps = parse_double(key, value);
+    } else if (key == "dgps_std_scale_float") {
+        c.dgps_std_scale_float = parse_double(key, value);
     } else if (key == "use_dgps_velocity") {
         c.use_dgps_velocity = parse_bool(key, value);
     } else if (key == "global_test_alpha") {
@@ -216,6 +225,8 @@ void validate(const AdjustConfig &c) {
                 c.g_sens_prior > 0.0 && c.lever_arm_prior_m > 0.0,
             "a-priori standard deviations must be positive");
     require(c.dgps_std_scale > 0.0, "dgps_std_scale must be positive");
+    require(c.dgps_std_scale_single > 0.0 && c.dgps_std_scale_dgps > 0.0 && c.dgps_std_scale_float > 0.0,
+            "dgps_std_scale_single, _dgps and _float must be positive");
     require(c.global_test_alpha > 0.0 && c.global_test_alpha < 0.5, "global_test_alpha must be in (0, 0.5)");
     require(c.outlier_alpha > 0.0 && c.outlier_alpha < 0.5, "outlier_alpha must be in (0, 0.5)");
     require(c.max_rejection_rounds >= 0, "max_rejection_rounds must not be negative");

@@ -55,6 +55,12 @@ struct AdjustConfig {
     // DGPS: multiply the given std by this factor; velocities used as observations if present.
     double dgps_std_scale = 1.0;
     bool use_dgps_velocity = true;
+    // Fixes of lesser quality (geotraj.dgps_t FIX_SINGLE, FIX_DGPS, FIX_FLOAT) are weighted by
+    // the std they carry, times these factors: a receiver's std of a float or code solution is
+    // often too optimistic. FIX_FIXED keeps its std; FIX_NONE is never an observation.
+    double dgps_std_scale_single = 1.0;
+    double dgps_std_scale_dgps = 1.0;
+    double dgps_std_scale_float = 1.0;
 
     // Quality control: significance of the global test and of the w-test for outliers,
     // and the maximum number of rejection rounds (0 disables rejection).
@@ -70,7 +76,8 @@ struct AdjustConfig {
     // Output rate of the trajectory, Hz; 0 = every IMU sample.
     double output_rate_hz = 0.0;
 
-    // Input limits: IMU gaps longer than this are an error, shorter ones are bridged, s.
+    // IMU gaps up to this long are bridged (the rates interpolated, their error added to the
+    // std); a longer gap starts a new arc with fresh initial values, s.
     double max_imu_gap_s = 1.0;
     // A known timing offset between the IMU and the GNSS clocks, added to every DGPS time
     // before the adjustment, s (key gnss_time_offset_ms): a receiver whose position tags are

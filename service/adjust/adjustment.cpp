@@ -186,8 +186,9 @@ public:
             req.covariance_factor = &factor;
             req.previous = &lin.arcs[ku];
             req.interval_us = interval;
-            req.include_start = k == 0;
+            req.include_start = k == 0 || arcs_[ku].after_break;
             req.variance_scale = variance_scale;
+            req.bridge_at = [this](int64_t t) { return bridge_at(t); };
             req.out = &parts[ku];
             parts[ku].reserve(arcs_[ku].imu_end - arcs_[ku].imu_begin + 1);
             linearize_arc(ctx, arcs_[ku], est, k, &req);
@@ -221,9 +222,10 @@ public:
 private:
     // DGPS contributions of every arc plus the continuity pseudo-observations between arcs:
     // 0 = x_end(k) - x_start(k+1), weighted by the inverse of the IMU process noise over arc k.
+    // Across a break of the IMU data the vehicle moved unobserved: no state tie there, and the
+    // biases are tied over the arc plus the break.
     void assemble(const Estimate &est, Linearized &lin) const {
         NormalSystem &sys = lin.system;
-        const int S = layout_.shared();
         for (int k = 0; k < layout_.arcs; ++k) {
             const ArcLinearization &a = lin.arcs[static_cast<std::size_t>(k)];
             sys.diag(k) += a.N_aa;
@@ -234,31 +236,18 @@ private:
             lin.ltpl += a.ltpl;
             lin.observations += a.observations;
         }
-        const int B = layout_.arc_block();
-        // d(next arc's initial nav state)/d(its arc block): [I 0]
-        Eigen::MatrixXd E = Eigen::MatrixXd::Zero(9, B);
-        E.leftCols(9).setIdentity();
         for (int k = 0; k + 1 < layout_.arcs; ++k) {
             const ArcLinearization &a = lin.arcs[static_cast<std::size_t>(k)];
-            const Vector9d l = -state_difference(a.end_state, est.arc_initial[static_cast<std::size_t>(k) + 1]);
-            const Matrix9d W = a.noise.back().inverse();
-            const Eigen::MatrixXd Ja = a.J_end.leftCols(B);
-            const Eigen::MatrixXd Js = a.J_end.rightCols(S);
-            sys.diag(k) += Ja.transpose() * W * Ja;
-            sys.diag(k + 1) += E.transpose() * W * E;
-            sys.lower(k) += -E.transpose() * W * Ja;
-            sys.border(k) += Ja.transpose() * W * Js;
-            sys.border(k + 1) += -E.transpose() * W * Js;
-            sys.shared() += Js.transpose() * W * Js;
-            sys.rhs_arc(k) += Ja.transpose() * W * l;
-            sys.rhs_arc(k + 1) += -E.transpose() * W * l;
-            sys.rhs_shared() += Js.transpose() * W * l;
-            lin.ltpl += l.dot(W * l);
-            lin.observations += 9;
+            const Arc &next = arcs_[static_cast<std::size_t>(k) + 1];
+            if (!next.after_break) {
+                tie_states(est, lin, k);
+            }
             if (layout_.arc_biases) {
                 // 0 = b(k) - b(k+1), weighted by the bias random walk over the arc,
                 // variance 2 sigma^2 T / tau (Groves eq. 14.85 for T << tau)
-                const double T = a.noise_t_s.back();
+                const double T =
+                    a.noise_t_s.back() +
+                    static_cast<double>(next.start_utime - arcs_[static_cast<std::size_t>(k)].end_utime) * 1e-6;
                 const double tau = config_.bias_correlation_time_s;
                 Eigen::Matrix<double, 6, 1> w;
                 w.head<3>().setConstant(tau / (2.0 * T * std::pow(config_.accel_bias_instability_mps2, 2)));
@@ -278,6 +267,38 @@ private:
                 lin.observations += 6;
             }
         }
+        constrain_priors(est, lin);
+    }
+
+    // The state tie between arc k and arc k + 1.
+    void tie_states(const Estimate &est, Linearized &lin, int k) const {
+        NormalSystem &sys = lin.system;
+        const int S = layout_.shared();
+        const int B = layout_.arc_block();
+        // d(next arc's initial nav state)/d(its arc block): [I 0]
+        Eigen::MatrixXd E = Eigen::MatrixXd::Zero(9, B);
+        E.leftCols(9).setIdentity();
+        const ArcLinearization &a = lin.arcs[static_cast<std::size_t>(k)];
+        const Vector9d l = -state_difference(a.end_state, est.arc_initial[static_cast<std::size_t>(k) + 1]);
+        const Matrix9d W = a.noise.back().inverse();
+        const Eigen::MatrixXd Ja = a.J_end.leftCols(B);
+        const Eigen::MatrixXd Js = a.J_end.rightCols(S);
+        sys.diag(k) += Ja.transpose() * W * Ja;
+        sys.diag(k + 1) += E.transpose() * W * E;
+        sys.lower(k) += -E.transpose() * W * Ja;
+        sys.border(k) += Ja.transpose() * W * Js;
+        sys.border(k + 1) += -E.transpose() * W * Js;
+        sys.shared() += Js.transpose() * W * Js;
+        sys.rhs_arc(k) += Ja.transpose() * W * l;
+        sys.rhs_arc(k + 1) += -E.transpose() * W * l;
+        sys.rhs_shared() += Js.transpose() * W * l;
+        lin.ltpl += l.dot(W * l);
+        lin.observations += 9;
+    }
+
+    void constrain_priors(const Estimate &est, Linearized &lin) const {
+        NormalSystem &sys = lin.system;
+        const int S = layout_.shared();
         // A-priori constraints of the sensor errors (the first arc's biases when they are per
         // arc) and of the lever arm: 0 = x - x_prior, weight 1/sigma^2.
         auto constrain = [&](double &diag, double &rhs, double value, double sigma) {
@@ -308,6 +329,14 @@ private:
             constrain(sys.shared()(i, i), sys.rhs_shared()[i], value,
                       m >= 0 ? prior_std(m) : config_.lever_arm_prior_m);
         }
+    }
+
+    // The bridged IMU gap that time t lies in, or nullptr.
+    const BridgeNoise *bridge_at(int64_t t) const {
+        const auto &b = input_.bridge_noise;
+        const auto it =
+            std::upper_bound(b.begin(), b.end(), t, [](int64_t u, const BridgeNoise &n) { return u < n.end_utime; });
+        return it != b.end() && it->begin_utime < t ? &*it : nullptr;
     }
 
     // The a-priori std of sensor-error parameter m.
@@ -455,8 +484,9 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     Adjuster adj(in, config, arcs, log, cancelled);
     const UnknownLayout &layout = adj.layout();
 
+    check_stretches(in, arcs);
     // Redundancy before any work: DGPS components plus continuity must exceed the unknowns.
-    int64_t n_obs = int64_t{9} * (layout.arcs - 1);
+    int64_t n_obs = int64_t{9} * (layout.arcs - 1 - static_cast<int64_t>(in.breaks.size()));
     for (const auto &f : in.dgps) {
         n_obs += f.has_velocity && config.use_dgps_velocity ? 6 : 3;
     }
@@ -702,14 +732,12 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     sum.imu_samples = static_cast<int64_t>(in.imu.size()) - in.imu_missing;
     sum.imu_missing = in.imu_missing;
     sum.imu_gaps = in.gaps;
+    sum.input = input_figures(in);
     std::ostringstream note;
     if (!it.converged) {
         note << "did not converge in " << sum.iterations << " iterations: " << it.note << ". ";
     }
-    if (in.imu_missing > 0) {
-        note << "bridged " << in.imu_missing << " missing IMU samples in " << in.gaps.size() << " gaps (first after "
-             << format_gps_time(in.gaps.front().after_utime) << "). ";
-    }
+    note << describe_input(in);
     sum.message = note.str();
     sum.mechanization_time_s = adj.pass_time();
     sum.solve_time_s = adj.solve_time();

@@ -18,10 +18,16 @@ struct Arc {
     int64_t end_utime = 0;      // time of the last sample
     std::size_t dgps_begin = 0; // DGPS fixes in (start, end] (the first arc also takes start itself)
     std::size_t dgps_end = 0;
+    bool after_break = false; // the first arc after an IMU gap too long to bridge: no tie to the one before
 };
 
-// Arcs of about arc_length_s (0 = one arc); a remainder shorter than half an arc joins the
-// last full arc.
+// Arcs of about arc_length_s (0 = one arc per stretch of IMU data); a remainder shorter than
+// half an arc joins the last full arc. Each break of the IMU data (a gap longer than
+// max_imu_gap_s) ends the arcs of the stretch before it.
 std::vector<Arc> make_arcs(const PreparedInput &input, double arc_length_s);
+
+// Throws AdjustError when a stretch of IMU data between breaks has too few DGPS fixes to fix
+// its initial values on its own (fewer than 3 epochs for its 9 initial unknowns).
+void check_stretches(const PreparedInput &input, const std::vector<Arc> &arcs);
 
 } // namespace geotraj::adjust

@@ -3,6 +3,7 @@
 #include "service/adjust/adjust_error.hpp"
 #include "service/nav/time.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -59,6 +60,60 @@ void bridge(const nav::ImuSample &a, const nav::ImuSample &b, int64_t missing, s
     }
 }
 
+// What a bridge may miss: the true rate during the gap lies somewhere between the rates
+// either side, taken as uniform between them (variance (r_b - r_a)^2 / 12, spread over the
+// three axes).
+BridgeNoise bridge_noise(const nav::ImuSample &a, const nav::ImuSample &b, std::size_t imu_end) {
+    const Eigen::Vector3d df = b.dvel_b / b.dt_s - a.dvel_b / a.dt_s;
+    const Eigen::Vector3d dw = b.dtheta_b / b.dt_s - a.dtheta_b / a.dt_s;
+    BridgeNoise n;
+    n.imu_end = imu_end;
+    n.begin_utime = a.utime;
+    n.end_utime = b.utime;
+    n.f_std_mps2 = df.norm() / std::sqrt(3.0 * 12.0);
+    n.w_std_radps = dw.norm() / std::sqrt(3.0 * 12.0);
+    return n;
+}
+
+// The IMU's own intervals against its time stamps over the samples without a gap. When they
+// disagree by more than half a sample over the mission, the time stamps (on the GNSS time
+// scale) are taken as the truth and every dt is rescaled by their ratio: the mechanization
+// then runs on the clock the DGPS fixes are on.
+void check_imu_clock(PreparedInput &out, const std::vector<char> &after_gap) {
+    double sum_dt = 0.0, elapsed = 0.0;
+    for (std::size_t i = 1; i < out.imu.size(); ++i) {
+        if (!after_gap[i]) {
+            sum_dt += out.imu[i].dt_s;
+            elapsed += static_cast<double>(out.imu[i].utime - out.imu[i - 1].utime) * 1e-6;
+        }
+    }
+    if (!(elapsed > 0.0)) {
+        return;
+    }
+    const double ratio = sum_dt / elapsed;
+    out.imu_clock_ppm = (ratio - 1.0) * 1e6;
+    const double nominal = sum_dt / static_cast<double>(out.imu.size());
+    if (std::abs(sum_dt - elapsed) > 0.5 * nominal) {
+        for (nav::ImuSample &s : out.imu) {
+            s.dt_s /= ratio;
+        }
+        out.imu_clock_corrected = true;
+    }
+}
+
+double fix_std_scale(const AdjustConfig &config, int fix_type) {
+    switch (fix_type) {
+    case 1: // geotraj.dgps_t FIX_SINGLE
+        return config.dgps_std_scale_single;
+    case 2: // FIX_DGPS
+        return config.dgps_std_scale_dgps;
+    case 3: // FIX_FLOAT
+        return config.dgps_std_scale_float;
+    default:
+        return 1.0;
+    }
+}
+
 } // namespace
 
 PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config) {
@@ -67,9 +122,12 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
     }
     PreparedInput out;
     out.imu.reserve(input.imu.size());
+    std::vector<char> after_gap; // per prepared sample: its interval follows a gap or is bridged
+    after_gap.reserve(input.imu.size());
     for (std::size_t i = 0; i < input.imu.size(); ++i) {
         const nav::ImuSample &s = input.imu[i];
         check_imu_sample(s);
+        bool gap_before = i == 0;
         if (i > 0) {
             const nav::ImuSample &p = input.imu[i - 1];
             if (s.utime <= p.utime) {
@@ -77,38 +135,118 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
                                   " (previous sample at " + format_gps_time(p.utime) + ")");
             }
             const double gap_s = static_cast<double>(s.utime - p.utime) * 1e-6 - s.dt_s;
-            if (gap_s > config.max_imu_gap_s) {
-                throw AdjustError("IMU gap of " + std::to_string(gap_s) + " s after " + format_gps_time(p.utime) +
-                                  " is longer than the limit max_imu_gap_s = " + std::to_string(config.max_imu_gap_s) +
-                                  " s");
-            }
             const auto missing = static_cast<int64_t>(std::llround(gap_s / s.dt_s));
-            if (missing > 0) {
+            if (gap_s > config.max_imu_gap_s) {
+                out.gaps.push_back({p.utime, missing, gap_s, false});
+                out.breaks.push_back(out.imu.size());
+                gap_before = true;
+            } else if (missing > 0) {
                 bridge(p, s, missing, out.imu);
-                out.gaps.push_back({p.utime, missing});
+                after_gap.resize(out.imu.size(), 1);
+                out.gaps.push_back({p.utime, missing, gap_s, true});
+                out.bridge_noise.push_back(bridge_noise(p, s, out.imu.size()));
                 out.imu_missing += missing;
+                gap_before = true;
             }
         }
         out.imu.push_back(s);
+        after_gap.push_back(gap_before ? 1 : 0);
     }
+    check_imu_clock(out, after_gap);
+
+    // The IMU data cover [start of the first interval, last sample], less the breaks.
     const int64_t t_begin = out.imu.front().utime - nav::s_to_utime(out.imu.front().dt_s);
     const int64_t t_end = out.imu.back().utime;
+    auto in_break = [&](int64_t t) {
+        for (const std::size_t b : out.breaks) {
+            const nav::ImuSample &first = out.imu[b];
+            if (t > out.imu[b - 1].utime && t < first.utime - nav::s_to_utime(first.dt_s)) {
+                return true;
+            }
+        }
+        return false;
+    };
     const int64_t offset_us = std::llround(config.gnss_time_offset_s * 1e6); // |offset| <= 1 s (validate)
     for (std::size_t i = 0; i < input.dgps.size(); ++i) {
         nav::DgpsFix f = input.dgps[i];
-        check_dgps_fix(f);
-        f.utime += offset_us; // the known IMU-GNSS timing offset
         if (i > 0 && input.dgps[i].utime <= input.dgps[i - 1].utime) {
             throw AdjustError("DGPS time does not increase at " + format_gps_time(f.utime));
         }
-        if (f.utime >= t_begin && f.utime <= t_end) {
-            out.dgps.push_back(f);
+        if (f.fix_type == 0) { // geotraj.dgps_t FIX_NONE: the receiver had no position
+            ++out.dgps_counts.no_position;
+            continue;
         }
+        check_dgps_fix(f);
+        f.utime += offset_us; // the known IMU-GNSS timing offset
+        if (f.utime < t_begin || f.utime > t_end || in_break(f.utime)) {
+            ++out.dgps_counts.outside_imu;
+            continue;
+        }
+        f.std_ned_m *= fix_std_scale(config, f.fix_type);
+        ++out.dgps_counts.used_by_fix[static_cast<std::size_t>(std::clamp(f.fix_type, 0, 4))];
+        out.dgps.push_back(f);
     }
     if (out.dgps.empty()) {
-        throw AdjustError(input.dgps.empty() ? "no DGPS data: the mission has no DGPS fixes"
-                                             : "no DGPS fix lies within the IMU data (" + format_gps_time(t_begin) +
-                                                   " to " + format_gps_time(t_end) + ")");
+        if (input.dgps.empty()) {
+            throw AdjustError("no DGPS data: the mission has no DGPS fixes");
+        }
+        if (out.dgps_counts.outside_imu == 0) {
+            throw AdjustError("no DGPS fix has a position: all " + std::to_string(input.dgps.size()) +
+                              " fixes are FIX_NONE");
+        }
+        throw AdjustError("no DGPS fix lies within the IMU data (" + format_gps_time(t_begin) + " to " +
+                          format_gps_time(t_end) + ")");
+    }
+    return out;
+}
+
+InputFigures input_figures(const PreparedInput &in) {
+    InputFigures f;
+    for (const ImuGap &g : in.gaps) {
+        ++(g.bridged ? f.imu_gaps_bridged : f.imu_gap_breaks);
+        f.imu_gap_longest_s = std::max(f.imu_gap_longest_s, g.duration_s);
+        f.imu_gap_total_s += g.duration_s;
+    }
+    f.imu_clock_ppm = in.imu_clock_ppm;
+    f.imu_clock_corrected = in.imu_clock_corrected;
+    const DgpsInputCounts &d = in.dgps_counts;
+    f.dgps_fixed = d.used_by_fix[4]; // geotraj.dgps_t FIX_FIXED
+    f.dgps_float = d.used_by_fix[3];
+    f.dgps_code = d.used_by_fix[2];
+    f.dgps_single = d.used_by_fix[1];
+    f.dgps_no_position = d.no_position;
+    f.dgps_outside_imu = d.outside_imu;
+    return f;
+}
+
+std::string describe_input(const PreparedInput &in) {
+    std::string out;
+    auto add = [&](const char *format, auto... args) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, format, args...);
+        out += buf;
+    };
+    const InputFigures f = input_figures(in);
+    if (f.imu_gaps_bridged > 0) {
+        add("bridged %" PRId64 " missing IMU samples in %" PRId64 " gaps (first after %s). ", in.imu_missing,
+            f.imu_gaps_bridged, format_gps_time(in.gaps.front().after_utime).c_str());
+    }
+    for (const ImuGap &gap : in.gaps) {
+        if (!gap.bridged) {
+            add("IMU gap of %.3f s after %s: a new arc starts after it. ", gap.duration_s,
+                format_gps_time(gap.after_utime).c_str());
+        }
+    }
+    if (in.imu_clock_corrected) {
+        add("the IMU's own sample intervals run %.1f ppm off its time stamps: rescaled to the time stamps. ",
+            in.imu_clock_ppm);
+    }
+    const DgpsInputCounts &d = in.dgps_counts;
+    if (d.no_position > 0) {
+        add("%" PRId64 " DGPS records without a position (FIX_NONE) not used. ", d.no_position);
+    }
+    if (d.outside_imu > 0) {
+        add("%" PRId64 " DGPS fixes outside the IMU data not used. ", d.outside_imu);
     }
     return out;
 }

@@ -6,6 +6,8 @@
 
 #include "service/nav/nav_state.hpp"
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -20,18 +22,48 @@ struct AdjustInput {
     std::optional<nav::NavState> initial_state;
 };
 
-// A run of IMU samples missing from the input (sequence gap), bridged by interpolation.
+// A stretch of time without IMU samples. Up to max_imu_gap_s it is bridged (the missing
+// samples interpolated); a longer one breaks the data: the next sample starts a new arc with
+// fresh initial values and no continuity tie to the arc before.
 struct ImuGap {
     int64_t after_utime = 0; // last sample before the gap
-    int64_t missing = 0;     // samples that were missing
+    int64_t missing = 0;     // samples that were missing (bridged ones: interpolated)
+    double duration_s = 0.0; // time without samples
+    bool bridged = true;
 };
 
-// The input after checks: IMU gaps bridged, DGPS restricted to the IMU time span.
+// The extra error a bridge puts into the increments: the interpolated rates miss whatever
+// the vehicle did during the gap (input_check.cpp says how much is assumed).
+struct BridgeNoise {
+    std::size_t imu_end = 0;  // one past the last interpolated sample
+    int64_t begin_utime = 0;  // the last real sample before the gap
+    int64_t end_utime = 0;    // the first real sample after it (end of its interval)
+    double f_std_mps2 = 0.0;  // error of the interpolated specific force, per axis
+    double w_std_radps = 0.0; // error of the interpolated angular rate, per axis
+
+    double gap_s() const { return static_cast<double>(end_utime - begin_utime) * 1e-6; }
+};
+
+// The DGPS fixes of the input by what was done with them.
+struct DgpsInputCounts {
+    std::array<int64_t, 5> used_by_fix{}; // used fixes by geotraj.dgps_t FIX_* (index 1..4; 0 unused)
+    int64_t no_position = 0;              // FIX_NONE: never an observation
+    int64_t outside_imu = 0;              // before, after or inside a break of the IMU data
+};
+
+// The input after checks: short IMU gaps bridged, DGPS restricted to the IMU time span.
 struct PreparedInput {
     std::vector<nav::ImuSample> imu;
     std::vector<nav::DgpsFix> dgps;
-    std::vector<ImuGap> gaps;
-    int64_t imu_missing = 0;
+    std::vector<ImuGap> gaps;              // bridged and breaking gaps, in time order
+    std::vector<std::size_t> breaks;       // index in imu of the first sample after each break
+    std::vector<BridgeNoise> bridge_noise; // one per bridged gap
+    int64_t imu_missing = 0;               // interpolated samples
+    DgpsInputCounts dgps_counts;
+    // The IMU's own sample intervals against its time stamps, (sum dt_s / elapsed - 1) in ppm
+    // over the intervals without gaps; the intervals were rescaled when it mattered.
+    double imu_clock_ppm = 0.0;
+    bool imu_clock_corrected = false;
 };
 
 } // namespace geotraj::adjust

@@ -32,6 +32,8 @@ std::vector<Matrix9d> propagate_process_noise(const std::vector<NoiseSample> &sa
             const Matrix15d Phi = Matrix15d::Identity() + Fh + 0.5 * Fh * Fh;
             const Matrix15d Qd = 0.5 * h * (Phi * Q * Phi.transpose() + Q);
             P = Phi * P * Phi.transpose() + Qd;
+            P.block<3, 3>(3, 3).diagonal().array() += samples[j].bridged_vel_var_m2ps2;
+            P.block<3, 3>(6, 6).diagonal().array() += samples[j].bridged_att_var_rad2;
         }
         out.push_back(P.topLeftCorner<9, 9>());
     }

@@ -11,7 +11,8 @@
 // with white-noise densities VRW^2, ARW^2 and 2 sigma^2 / tau for the bias random walk (the
 // first-order Gauss-Markov bias over times much shorter than tau; Groves eq. 14.85).
 // Discretized per step h: Phi = I + F h + (F h)^2 / 2, Q_d = (Phi Q Phi^T + Q) h / 2
-// (Groves eq. 3.33, 3.46).
+// (Groves eq. 3.33, 3.46). The error of bridged samples enters as a step in the velocity and
+// attitude variances at the sample after the bridge.
 #pragma once
 
 #include "service/adjust/adjust_config.hpp"
@@ -28,6 +29,9 @@ struct NoiseSample {
     double t_s = 0.0;                                   // from the arc start
     Eigen::Matrix3d C_bn = Eigen::Matrix3d::Identity(); // attitude
     Eigen::Vector3d f_n = Eigen::Vector3d::Zero();      // specific force in n, m/s^2
+    // Errors of bridged IMU samples since the previous sample (BridgeNoise), per axis.
+    double bridged_vel_var_m2ps2 = 0.0;
+    double bridged_att_var_rad2 = 0.0;
 };
 
 // The 9x9 navigation block of the error covariance, starting from zero at the first sample,

@@ -46,6 +46,22 @@ struct ArcBias {
     Eigen::Matrix<double, 6, 1> std = Eigen::Matrix<double, 6, 1>::Zero();
 };
 
+// What the adjustment found in its input and did with it (prepare_input).
+struct InputFigures {
+    int64_t imu_gaps_bridged = 0;   // IMU gaps interpolated
+    int64_t imu_gap_breaks = 0;     // IMU gaps too long to bridge: a new arc after each
+    double imu_gap_longest_s = 0.0; // longest time without IMU samples
+    double imu_gap_total_s = 0.0;   // all the time without IMU samples
+    double imu_clock_ppm = 0.0;     // the IMU's own intervals against its time stamps
+    bool imu_clock_corrected = false;
+    int64_t dgps_fixed = 0; // fixes used, by geotraj.dgps_t FIX_*
+    int64_t dgps_float = 0;
+    int64_t dgps_code = 0; // FIX_DGPS
+    int64_t dgps_single = 0;
+    int64_t dgps_no_position = 0; // FIX_NONE records, never used
+    int64_t dgps_outside_imu = 0; // fixes outside the IMU data, not used
+};
+
 struct AdjustSummary {
     bool converged = false;
     int iterations = 0;
@@ -65,7 +81,8 @@ struct AdjustSummary {
     int dgps_rejected = 0;
     int64_t imu_samples = 0;
     int64_t imu_missing = 0;
-    std::vector<ImuGap> imu_gaps;
+    std::vector<ImuGap> imu_gaps; // bridged and breaking gaps (problem.hpp)
+    InputFigures input;
     std::string alignment_method;
     std::string message; // notes for the user (convergence, bridged gaps)
     double processing_time_s = 0.0;

@@ -27,6 +27,21 @@ storage::SolutionRow summary_row(const adjust::AdjustResult &result, int64_t mis
         row.lever_arm_m[static_cast<size_t>(k)] = result.lever_arm_m[k];
     }
     row.processing_time_s = s.processing_time_s;
+    const adjust::InputFigures &f = s.input;
+    storage::SolutionInputRow in;
+    in.imu_gaps_bridged = f.imu_gaps_bridged;
+    in.imu_gap_breaks = f.imu_gap_breaks;
+    in.imu_gap_longest_s = f.imu_gap_longest_s;
+    in.imu_gap_total_s = f.imu_gap_total_s;
+    in.imu_clock_ppm = f.imu_clock_ppm;
+    in.imu_clock_corrected = f.imu_clock_corrected;
+    in.dgps_fixed = f.dgps_fixed;
+    in.dgps_float = f.dgps_float;
+    in.dgps_code = f.dgps_code;
+    in.dgps_single = f.dgps_single;
+    in.dgps_no_position = f.dgps_no_position;
+    in.dgps_outside_imu = f.dgps_outside_imu;
+    row.input = in;
     return row;
 }
 

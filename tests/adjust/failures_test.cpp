@@ -1,11 +1,14 @@
-// Input the adjustment cannot use gives an error that says what and where; recoverable
-// defects (short IMU gaps) are bridged and reported.
+// Input the adjustment cannot use gives an error that says what and where; what real
+// recordings bring is handled and reported: IMU gaps bridged (their error in the std) or, when
+// too long, a new arc; an IMU clock off its time stamps; DGPS records without a position and
+// fixes of lesser quality.
 #include "service/adjust/adjust_error.hpp"
 #include "service/adjust/adjustment.hpp"
 #include "tests/adjust/scenario.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -24,8 +27,12 @@ protected:
         sim::FlightPlan plan = test::survey_plan(240.0, 2);
         plan.line_length_m = 3000.0;
         flight_ = new test::Flight(test::simulate_flight(plan, imu, d));
+        clean_ = new adjust::AdjustResult(adjust::run_adjustment(flight_->input(), config()));
     }
-    static void TearDownTestSuite() { delete flight_; }
+    static void TearDownTestSuite() {
+        delete flight_;
+        delete clean_;
+    }
 
     static adjust::AdjustConfig config() {
         adjust::AdjustConfig cfg;
@@ -43,9 +50,17 @@ protected:
         }
         return "";
     }
+    // The solved epoch at or after t.
+    static const adjust::TrajectoryEpoch &epoch_at(const adjust::AdjustResult &r, int64_t t) {
+        const auto it = std::lower_bound(r.trajectory.begin(), r.trajectory.end(), t,
+                                         [](const adjust::TrajectoryEpoch &e, int64_t u) { return e.state.utime < u; });
+        return it == r.trajectory.end() ? r.trajectory.back() : *it;
+    }
     static test::Flight *flight_;
+    static adjust::AdjustResult *clean_; // the flight as simulated
 };
 test::Flight *ShortFlight::flight_ = nullptr;
+adjust::AdjustResult *ShortFlight::clean_ = nullptr;
 
 bool contains(const std::string &s, const std::string &part) { return s.find(part) != std::string::npos; }
 
@@ -72,15 +87,6 @@ TEST_F(ShortFlight, TooFewDgpsEpochs) {
     EXPECT_TRUE(contains(e, "too few DGPS epochs: 4 epochs give 12 observations for 15 unknowns")) << e;
 }
 
-TEST_F(ShortFlight, ImuGapLongerThanTheLimit) {
-    adjust::AdjustInput in = flight_->input();
-    const int64_t before = in.imu[5000].utime;
-    in.imu.erase(in.imu.begin() + 5001, in.imu.begin() + 5201); // 2 s
-    const std::string e = error_of(in);
-    EXPECT_TRUE(contains(e, "IMU gap of 2.000000 s after " + adjust::format_gps_time(before))) << e;
-    EXPECT_TRUE(contains(e, "max_imu_gap_s")) << e;
-}
-
 TEST_F(ShortFlight, ShortImuGapsAreBridgedAndReported) {
     adjust::AdjustInput in = flight_->input();
     const int64_t before = in.imu[3000].utime;
@@ -95,6 +101,136 @@ TEST_F(ShortFlight, ShortImuGapsAreBridgedAndReported) {
     EXPECT_TRUE(r.summary.converged);
     const test::Accuracy a = test::accuracy(r, *flight_, 10);
     EXPECT_LT(a.pos_rms_m, 0.05) << test::describe(a);
+}
+
+TEST_F(ShortFlight, ImuGapLongerThanTheLimitStartsANewArc) {
+    adjust::AdjustInput in = flight_->input();
+    const int64_t before = in.imu[10000].utime;
+    const int64_t after = in.imu[10301].utime;
+    in.imu.erase(in.imu.begin() + 10001, in.imu.begin() + 10301); // 3 s, max_imu_gap_s = 1
+    const adjust::AdjustResult r = adjust::run_adjustment(in, config());
+    ASSERT_EQ(r.summary.imu_gaps.size(), 1u);
+    EXPECT_FALSE(r.summary.imu_gaps[0].bridged);
+    EXPECT_NEAR(r.summary.imu_gaps[0].duration_s, 3.0, 1e-9);
+    EXPECT_EQ(r.summary.imu_missing, 0);
+    EXPECT_TRUE(contains(r.summary.message,
+                         "IMU gap of 3.000 s after " + adjust::format_gps_time(before) + ": a new arc starts after it"))
+        << r.summary.message;
+    EXPECT_TRUE(r.summary.converged);
+    EXPECT_EQ(r.summary.input.imu_gap_breaks, 1);
+    // Nothing is invented inside the gap; the new arc starts with the interval of its first sample.
+    for (const auto &e : r.trajectory) {
+        EXPECT_FALSE(e.state.utime > before && e.state.utime < after - 10'000) << e.state.utime;
+    }
+    EXPECT_EQ(epoch_at(r, before + 1).state.utime, after - 10'000);
+    const test::Accuracy a = test::accuracy(r, *flight_, 10), c = test::accuracy(*clean_, *flight_, 10);
+    std::printf("3-s IMU gap as a new arc: position rms %.4f m (clean %.4f m), normalized rms %.2f (clean %.2f)\n",
+                a.pos_rms_m, c.pos_rms_m, a.normalized_rms, c.normalized_rms);
+    EXPECT_LT(a.pos_rms_m, 1.1 * c.pos_rms_m) << test::describe(a);
+}
+
+TEST_F(ShortFlight, AStretchWithTooFewFixesIsAnErrorNamingIt) {
+    adjust::AdjustInput in = flight_->input();
+    const std::size_t n = in.imu.size();
+    in.imu.erase(in.imu.begin() + static_cast<long>(n) - 500, in.imu.begin() + static_cast<long>(n) - 50);
+    const std::string e = error_of(in);
+    EXPECT_TRUE(contains(e, "between IMU gaps too long to bridge, has 1 DGPS fix: too few")) << e;
+    EXPECT_TRUE(contains(e, "max_imu_gap_s")) << e;
+}
+
+// A bridged gap at a turn's onset: the interpolated rates may miss what the vehicle did, and the
+// std inside the gap say so (they stay the clean run's where the rates hardly change).
+TEST_F(ShortFlight, ABridgedGapWidensTheStdInsideIt) {
+    adjust::AdjustInput in = flight_->input();
+    // the sample where the rates change most within half a second
+    std::size_t best = 0;
+    double best_change = 0.0;
+    for (std::size_t i = 2000; i + 50 < in.imu.size() - 2000; i += 10) {
+        const double change =
+            (in.imu[i + 50].dtheta_b / in.imu[i + 50].dt_s - in.imu[i].dtheta_b / in.imu[i].dt_s).norm();
+        if (change > best_change) {
+            best_change = change;
+            best = i;
+        }
+    }
+    const int64_t t_mid = in.imu[best + 25].utime;
+    in.imu.erase(in.imu.begin() + static_cast<long>(best) + 1, in.imu.begin() + static_cast<long>(best) + 50);
+    const adjust::AdjustResult r = adjust::run_adjustment(in, config());
+    ASSERT_TRUE(r.summary.converged);
+    ASSERT_EQ(r.summary.imu_missing, 49);
+    const adjust::TrajectoryEpoch &e = epoch_at(r, t_mid), &c = epoch_at(*clean_, t_mid);
+    std::printf("0.49-s bridge where the rates change by %.3f rad/s: in its middle yaw std %.5f deg (no gap %.5f), "
+                "horizontal std %.4f m (%.4f)\n",
+                best_change, e.std_rpy_rad.z() * 180.0 / M_PI, c.std_rpy_rad.z() * 180.0 / M_PI,
+                e.std_pos_ned_m.head<2>().norm(), c.std_pos_ned_m.head<2>().norm());
+    EXPECT_GT(e.std_rpy_rad.z(), 1.5 * c.std_rpy_rad.z());
+    // and the truth lies within them
+    const test::Accuracy a = test::accuracy(r, *flight_, 1);
+    EXPECT_LT(a.normalized_rms, 1.2 * test::accuracy(*clean_, *flight_, 1).normalized_rms);
+}
+
+TEST_F(ShortFlight, AnImuClockOffItsTimeStampsIsMeasuredAndRescaled) {
+    adjust::AdjustInput in = flight_->input();
+    for (auto &s : in.imu) {
+        s.dt_s *= 1.0 + 200e-6; // the IMU's own oscillator 200 ppm fast
+    }
+    const adjust::AdjustResult r = adjust::run_adjustment(in, config());
+    EXPECT_NEAR(r.summary.input.imu_clock_ppm, 200.0, 0.5);
+    EXPECT_TRUE(r.summary.input.imu_clock_corrected);
+    EXPECT_TRUE(contains(r.summary.message, "run 200.0 ppm off its time stamps")) << r.summary.message;
+    const test::Accuracy a = test::accuracy(r, *flight_, 10), c = test::accuracy(*clean_, *flight_, 10);
+    EXPECT_LT(a.pos_rms_m, 1.05 * c.pos_rms_m) << test::describe(a);
+    EXPECT_NEAR(clean_->summary.input.imu_clock_ppm, 0.0, 0.01);
+    EXPECT_FALSE(clean_->summary.input.imu_clock_corrected);
+}
+
+TEST_F(ShortFlight, FixesWithoutAPositionAreNeverUsed) {
+    adjust::AdjustInput in = flight_->input();
+    // The receiver's first records before it has a solution, and a dropout later: zeros.
+    for (int j : {0, 1, 2, 3, 4, 100, 101, 102}) {
+        auto &f = in.dgps[static_cast<std::size_t>(j)];
+        f.fix_type = 0; // FIX_NONE
+        f.pos = {};
+        f.std_ned_m.setConstant(0.01);
+    }
+    const adjust::AdjustResult r = adjust::run_adjustment(in, config());
+    EXPECT_EQ(r.summary.input.dgps_no_position, 8);
+    EXPECT_EQ(r.summary.dgps_epochs, clean_->summary.dgps_epochs - 8);
+    EXPECT_EQ(r.summary.dgps_rejected, 0);
+    EXPECT_TRUE(contains(r.summary.message, "8 DGPS records without a position (FIX_NONE) not used"));
+    const test::Accuracy a = test::accuracy(r, *flight_, 10), c = test::accuracy(*clean_, *flight_, 10);
+    EXPECT_LT(a.pos_rms_m, 1.1 * c.pos_rms_m) << test::describe(a);
+
+    for (auto &f : in.dgps) {
+        f.fix_type = 0;
+    }
+    EXPECT_EQ(error_of(in),
+              "no DGPS fix has a position: all " + std::to_string(in.dgps.size()) + " fixes are FIX_NONE");
+}
+
+// Float fixes whose receiver std is too optimistic for their 0.3-m height error: weighted by
+// that std they pull the heights off; inflated per type, they barely matter.
+TEST_F(ShortFlight, FloatFixesAreCountedAndInflatedPerType) {
+    adjust::AdjustInput in = flight_->input();
+    int floats = 0;
+    for (std::size_t j = 0; j < in.dgps.size(); ++j) {
+        const int64_t t = in.dgps[j].utime - in.dgps.front().utime;
+        if (t > 90'000'000 && t < 150'000'000) {
+            in.dgps[j].fix_type = 3; // FIX_FLOAT
+            in.dgps[j].pos.h_m += 0.3;
+            ++floats;
+        }
+    }
+    adjust::AdjustConfig cfg = config();
+    const adjust::AdjustResult plain = adjust::run_adjustment(in, cfg);
+    cfg.dgps_std_scale_float = 30.0;
+    const adjust::AdjustResult inflated = adjust::run_adjustment(in, cfg);
+    EXPECT_EQ(plain.summary.input.dgps_float, floats);
+    EXPECT_EQ(plain.summary.input.dgps_fixed, static_cast<int64_t>(in.dgps.size()) - floats);
+    const test::Accuracy p = test::accuracy(plain, *flight_, 10), i = test::accuracy(inflated, *flight_, 10);
+    std::printf("%d float fixes 0.3 m high: height rms weighted by their std %.4f m, inflated x30 %.4f m\n", floats,
+                p.pos_rms_ned_m.z(), i.pos_rms_ned_m.z());
+    EXPECT_LT(i.pos_rms_ned_m.z(), 0.5 * p.pos_rms_ned_m.z());
 }
 
 TEST_F(ShortFlight, NonFiniteImuSample) {

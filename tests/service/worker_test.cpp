@@ -184,5 +184,33 @@ TEST_F(WorkerJobs, TheSolutionSaysHowManySamplesTheRecordingLost) {
     EXPECT_EQ(solutions_[0].message, row->message);
 }
 
+// What the engine found in the input is stored with the solution: a 3-s IMU dropout (a new
+// arc), a bridged one and two DGPS records without a position.
+TEST_F(WorkerJobs, TheStoredSolutionSaysWhatTheInputHeld) {
+    test::Flight f = *flight_;
+    auto &imu = f.imu.samples;
+    const int64_t before = imu[10000].utime, after = imu[10301].utime;
+    imu.erase(imu.begin() + 10001, imu.begin() + 10301);
+    imu.erase(imu.begin() + 5001, imu.begin() + 5011);
+    f.dgps.fixes[40].fix_type = 0; // FIX_NONE
+    f.dgps.fixes[41].fix_type = 0;
+    test::store_flight(db_, "dropouts", "SIM-dropouts", f, true, {});
+    JobRunner r = runner();
+    const auto outcome = r.run_next();
+    ASSERT_TRUE(outcome && outcome->ok);
+    const auto row = storage::SolutionRepo(db_).find(outcome->solution_id);
+    ASSERT_TRUE(row && row->input);
+    EXPECT_EQ(row->input->imu_gaps_bridged, 1);
+    EXPECT_EQ(row->input->imu_gap_breaks, 1);
+    EXPECT_NEAR(row->input->imu_gap_longest_s, 3.0, 1e-9);
+    EXPECT_NEAR(row->input->imu_gap_total_s, 3.1, 1e-9);
+    EXPECT_EQ(row->input->dgps_no_position, 2);
+    EXPECT_EQ(row->input->dgps_fixed + row->input->dgps_outside_imu, static_cast<int64_t>(f.dgps.fixes.size()) - 2);
+    EXPECT_EQ(row->imu_missing, 10);
+    for (const auto &e : storage::SolutionRepo(db_).epochs(outcome->solution_id)) {
+        EXPECT_FALSE(e.utime > before && e.utime < after - 10'000) << e.utime;
+    }
+}
+
 } // namespace
 } // namespace geotraj::worker

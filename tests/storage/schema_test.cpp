@@ -6,6 +6,7 @@
 #include "storage/mission_repo.hpp"
 #include "storage/sample_writer.hpp"
 #include "storage/schema.hpp"
+#include "storage/solution_repo.hpp"
 
 #include <gtest/gtest.h>
 
@@ -130,9 +131,9 @@ TEST_F(StorageTest, OlderVersionIsMigratedStepByStepAndAFailedStepRollsBack) {
     EXPECT_EQ(raw_int(db_path_, "SELECT count(*) FROM sqlite_schema WHERE name = 'half_done'"), 0);
 }
 
-// A file written by the first release (version 1): opening it migrates it to version 2,
-// keeping its missions, whose missing-sample counts start at 0.
-TEST_F(StorageTest, VersionOneFileIsMigratedToVersionTwoKeepingItsMissions) {
+// A file written by the first release (version 1): opening it migrates it to the current
+// version, keeping its missions, whose missing-sample counts start at 0.
+TEST_F(StorageTest, VersionOneFileIsMigratedKeepingItsMissions) {
     raw_exec(db_path_, std::string(schema_migrations()[0].sql) +
                            "PRAGMA user_version = 1;"
                            "INSERT INTO missions (name, source, state, opened_utime, closed_utime, imu_count, "
@@ -142,7 +143,7 @@ TEST_F(StorageTest, VersionOneFileIsMigratedToVersionTwoKeepingItsMissions) {
               0);
     {
         Database db(db_path_);
-        EXPECT_EQ(db.schema_version(), 2);
+        EXPECT_EQ(db.schema_version(), kSchemaVersion);
         MissionRepo missions(db);
         const auto m = missions.find_by_name("old");
         ASSERT_TRUE(m);
@@ -156,10 +157,34 @@ TEST_F(StorageTest, VersionOneFileIsMigratedToVersionTwoKeepingItsMissions) {
         EXPECT_TRUE(db.quick_check().ok);
         EXPECT_THROW(missions.add_missing_by_seq(9999, 1, 0), Error);
     }
-    EXPECT_EQ(raw_int(db_path_, "PRAGMA user_version"), 2);
+    EXPECT_EQ(raw_int(db_path_, "PRAGMA user_version"), kSchemaVersion);
     // Read-only clients refuse a version-1 file (they never migrate).
     raw_exec(db_path_, "PRAGMA user_version = 1");
     EXPECT_THROW(Database(db_path_, OpenMode::ReadOnly), Error);
+}
+
+// A version-2 file with a solution: after the migration the solution is still there and says
+// that its input figures were not counted (nullopt), while a new one stores them.
+TEST_F(StorageTest, VersionTwoSolutionsHaveNoInputFigures) {
+    raw_exec(db_path_, std::string(schema_migrations()[0].sql) + std::string(schema_migrations()[1].sql) +
+                           "PRAGMA user_version = 2;"
+                           "INSERT INTO missions (id, name, source, state, opened_utime, closed_utime, imu_count, "
+                           "created_utime, updated_utime) VALUES (1, 'old', 'D-GEOT', 'processed', 100, 200, 0, 1, 2);"
+                           "INSERT INTO solutions (mission_id, status, created_utime, imu_samples, imu_missing, "
+                           "dgps_epochs, dgps_rejected, trajectory_epochs, iterations, converged) "
+                           "VALUES (1, 'ok', 3, 1000, 0, 10, 0, 0, 4, 1);");
+    Database db(db_path_);
+    EXPECT_EQ(db.schema_version(), 3);
+    SolutionRepo solutions(db);
+    const auto old = solutions.list(1);
+    ASSERT_EQ(old.size(), 1u);
+    EXPECT_EQ(old[0].imu_samples, 1000);
+    EXPECT_FALSE(old[0].input.has_value());
+
+    SolutionRow fresh = old[0];
+    fresh.input = SolutionInputRow{1, 0, 0.05, 0.05, 0.0, false, 9, 1, 0, 0, 2, 0};
+    const int64_t id = solutions.store(fresh, std::vector<TrajectoryEpochRow>{}, {}, {});
+    EXPECT_EQ(solutions.find(id)->input, fresh.input);
 }
 
 TEST_F(StorageTest, ForeignSqliteFileIsNotTouched) {

@@ -52,6 +52,7 @@ protected:
         s.residual_rms_ned_m = {0.011, 0.012, 0.031};
         s.lever_arm_m = {0.12, -0.40, -1.05};
         s.processing_time_s = 42.5;
+        s.input = SolutionInputRow{3, 1, 2.5, 2.62, -41.5, true, 3400, 180, 12, 4, 7, 2};
         return s;
     }
 
@@ -122,6 +123,7 @@ TEST_F(SolutionsTest, UnknownValuesRoundTripAsNaNAndNullopt) {
     EXPECT_TRUE(std::isnan(back.lever_arm_m[2]));
     EXPECT_EQ(back.lever_arm_m[1], 0.0);
     EXPECT_EQ(back.processing_time_s, 0.25);
+    EXPECT_FALSE(back.input.has_value());
     EXPECT_TRUE(std::isnan(solutions_.epochs(id).at(0).std_rpy_rad[0]));
     EXPECT_EQ(solutions_.epochs(id).at(0).h_m, e.h_m);
     EXPECT_TRUE(std::isnan(solutions_.sensor_errors(id).at(0).std));

@@ -192,6 +192,9 @@ TEST_F(AdjustCli, DropoutsAndDuplicatesGiveTheCleanAccuracy) {
     EXPECT_NEAR(in.at("total_gap_s").get<double>(), 0.55, 1e-9);
     EXPECT_EQ(jb.at("imu").at("missing"), 55) << "the engine bridged the 55 lost samples";
     EXPECT_EQ(jb.at("imu").at("gaps").size(), 2u);
+    EXPECT_EQ(jb.at("input_figures").at("imu_gaps").at("bridged"), 2);
+    EXPECT_EQ(jb.at("input_figures").at("imu_gaps").at("breaks"), 0);
+    EXPECT_EQ(jb.at("input_figures").at("dgps_fixes").at("fixed"), jb.at("dgps").at("epochs"));
     EXPECT_EQ(jc.at("input").at("imu").at("duplicates_dropped"), 0);
     EXPECT_TRUE(jb.at("converged").get<bool>());
     const double rms_clean = jc.at("truth").at("pos_rms_3d_m").get<double>();
@@ -205,7 +208,9 @@ TEST_F(AdjustCli, DropoutsAndDuplicatesGiveTheCleanAccuracy) {
                             "2 gaps (longest 0.500 s, 0.550 s in all) left to the adjustment to bridge\n"),
               std::string::npos)
         << text.out;
-    EXPECT_NE(text.out.find("55 IMU samples missing in 2 gaps, bridged by interpolation"), std::string::npos)
+    EXPECT_NE(text.out.find("55 IMU samples missing, bridged by interpolation\n  IMU gaps: 2 bridged, 0 too long to "
+                            "bridge (a new arc after each); longest 0.500 s, 0.550 s in all"),
+              std::string::npos)
         << text.out;
 }
 

@@ -375,6 +375,15 @@ TEST_F(QueryCli, ShowText) {
     EXPECT_NE(r.out.find("deg/h"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("position north"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("solutions of mission survey-1:"), std::string::npos) << r.out;
+    ASSERT_TRUE(s.input);
+    const std::string fixes = "DGPS fixes used: " + std::to_string(s.input->dgps_fixed) + " fixed, " +
+                              std::to_string(s.input->dgps_float) + " float";
+    EXPECT_NE(r.out.find(fixes), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("IMU gaps: "), std::string::npos) << r.out;
+
+    const nlohmann::json j = nlohmann::json::parse(geotraj("show survey-1 --json").out);
+    EXPECT_EQ(j.at("solution").at("input_figures").at("dgps_fixes").at("fixed"), s.input->dgps_fixed);
+    EXPECT_EQ(j.at("solution").at("input_figures").at("imu_gaps").at("bridged"), s.input->imu_gaps_bridged);
 }
 
 TEST_F(QueryCli, ShowAFailedMissionGivesItsReason) {
@@ -392,6 +401,7 @@ TEST_F(QueryCli, ShowAFailedMissionGivesItsReason) {
     EXPECT_EQ(j.at("solution").at("message"), s.message);
     EXPECT_TRUE(j.at("solution").at("sigma0").is_null());
     EXPECT_TRUE(j.at("accuracy").is_null());
+    EXPECT_TRUE(j.at("solution").at("input_figures").is_null()) << "a failed solution has no input figures";
     EXPECT_EQ(j.at("mission").at("state"), "failed");
 }
 

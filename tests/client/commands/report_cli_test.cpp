@@ -226,6 +226,10 @@ TEST_F(ReportCli, RendersInChromiumWithEveryPlotAndNoConsoleMessage) {
     EXPECT_NE(page.dom.find("<th>global test</th><td>"), std::string::npos);
     EXPECT_NE(page.dom.find("<th>lever arm x / y / z (m, body FRD)</th>"), std::string::npos);
     EXPECT_NE(page.dom.find("<th>processing time (s)</th>"), std::string::npos);
+    ASSERT_TRUE(s.input);
+    EXPECT_NE(page.dom.find("<th>DGPS fixes used</th><td>" + std::to_string(s.input->dgps_fixed) + " fixed, "),
+              std::string::npos);
+    EXPECT_NE(page.dom.find("<th>IMU gaps</th><td>"), std::string::npos);
 
     // a picture to look at when GEOTRAJ_REPORT_SCREENSHOT names a PNG file
     if (const char *png = std::getenv("GEOTRAJ_REPORT_SCREENSHOT")) {
