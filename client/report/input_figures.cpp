@@ -34,15 +34,16 @@ std::vector<std::string> input_figure_lines(const adjust::InputFigures &f) {
                       f.imu_gap_longest_s, f.imu_gap_total_s);
         lines.emplace_back(buf);
     }
-    std::snprintf(buf, sizeof buf, "IMU clock: its sample intervals %+.1f ppm against its time stamps%s",
+    std::snprintf(buf, sizeof buf, "IMU clock: sample intervals differ from the time stamps by %+.1f ppm%s",
                   f.imu_clock_ppm, f.imu_clock_corrected ? " (rescaled to the time stamps)" : "");
     lines.emplace_back(buf);
-    std::snprintf(buf, sizeof buf,
-                  "DGPS fixes used: %lld fixed, %lld float, %lld DGPS, %lld single; not used: %lld without a "
-                  "position, %lld outside the IMU data",
-                  static_cast<long long>(f.dgps_fixed), static_cast<long long>(f.dgps_float),
-                  static_cast<long long>(f.dgps_code), static_cast<long long>(f.dgps_single),
-                  static_cast<long long>(f.dgps_no_position), static_cast<long long>(f.dgps_outside_imu));
+    std::snprintf(
+        buf, sizeof buf,
+        "DGPS fixes used: %lld fixed, %lld float, %lld code-differential, %lld single; not used: %lld without a "
+        "position, %lld outside the IMU data",
+        static_cast<long long>(f.dgps_fixed), static_cast<long long>(f.dgps_float), static_cast<long long>(f.dgps_code),
+        static_cast<long long>(f.dgps_single), static_cast<long long>(f.dgps_no_position),
+        static_cast<long long>(f.dgps_outside_imu));
     lines.emplace_back(buf);
     return lines;
 }

@@ -380,11 +380,14 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
     double lambda = 0.0;
     const UnknownLayout &layout = adj.layout();
     while (r.iterations < max_iterations) {
-        const NormalSystem::Solution sol = adj.solve(lin, lambda, true);
+        const NormalSystem::Solution sol = adj.solve(lin, lambda, lambda == 0.0);
+        // The stop test on the undamped quantities: a damped step and the damped covariance are
+        // both shrunk by about 1/(1 + lambda), and their ratio would stop the iterations early.
+        const NormalSystem::Solution undamped = lambda == 0.0 ? sol : adj.solve(lin, 0.0, true);
         double worst = 0.0;
         int worst_i = 0;
         for (int i = 0; i < layout.total(); ++i) {
-            const double ratio = std::abs(sol.dy[i]) / std::max(sol.covariance.std(layout, i), 1e-300);
+            const double ratio = std::abs(undamped.dy[i]) / std::max(undamped.covariance.std(layout, i), 1e-300);
             if (ratio > worst) {
                 worst = ratio;
                 worst_i = i;
@@ -510,7 +513,7 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
             sum.alignment_method = "given by the user";
             continue;
         }
-        const Alignment a = align_at(in, arcs[k].start_utime, config.lever_arm_m);
+        const Alignment a = align_at(in.imu, stretch_fixes(in, arcs, k), arcs[k].start_utime, config.lever_arm_m);
         est.arc_initial.push_back(a.state);
         if (k == 0) {
             sum.alignment_method = a.method;

@@ -1,5 +1,6 @@
 #include "service/adjust/alignment.hpp"
 
+#include "service/adjust/adjust_error.hpp"
 #include "service/adjust/unknowns.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace geotraj::adjust {
 
@@ -18,14 +20,14 @@ constexpr double kMinStatic_s = 10.0;
 constexpr double kMaxStatic_s = 120.0;
 
 // Index of the last fix at or before t (0 if t precedes all).
-std::size_t fix_before(const std::vector<nav::DgpsFix> &dgps, int64_t t) {
+std::size_t fix_before(std::span<const nav::DgpsFix> dgps, int64_t t) {
     const auto it =
         std::upper_bound(dgps.begin(), dgps.end(), t, [](int64_t v, const nav::DgpsFix &f) { return v < f.utime; });
     return it == dgps.begin() ? 0 : static_cast<std::size_t>(it - dgps.begin() - 1);
 }
 
 // Antenna position at t, linear between the bracketing fixes (clamped at the ends).
-nav::Geodetic dgps_position(const std::vector<nav::DgpsFix> &dgps, int64_t t) {
+nav::Geodetic dgps_position(std::span<const nav::DgpsFix> dgps, int64_t t) {
     const std::size_t i = fix_before(dgps, t);
     if (i + 1 >= dgps.size() || t <= dgps[i].utime) {
         return dgps[i].pos;
@@ -41,7 +43,7 @@ nav::Geodetic dgps_position(const std::vector<nav::DgpsFix> &dgps, int64_t t) {
 
 // Antenna velocity at t: the DGPS velocity where given, else the central difference of the
 // positions one fix either side (first-order one-sided at the ends).
-Eigen::Vector3d dgps_velocity(const std::vector<nav::DgpsFix> &dgps, int64_t t) {
+Eigen::Vector3d dgps_velocity(std::span<const nav::DgpsFix> dgps, int64_t t) {
     if (dgps.size() < 2) {
         return dgps.front().has_velocity ? dgps.front().vel_n : Eigen::Vector3d::Zero();
     }
@@ -70,7 +72,7 @@ nav::Euler level_and_gyrocompass(const Eigen::Vector3d &f_b, const Eigen::Vector
 }
 
 // True when the DGPS speed stays below the static threshold over [t, t + span].
-bool static_over(const std::vector<nav::DgpsFix> &dgps, int64_t t, double span_s) {
+bool static_over(std::span<const nav::DgpsFix> dgps, int64_t t, double span_s) {
     const int64_t end = t + nav::s_to_utime(span_s);
     for (std::size_t i = fix_before(dgps, t); i < dgps.size() && dgps[i].utime <= end; ++i) {
         if (dgps_velocity(dgps, dgps[i].utime).norm() > kStaticSpeed_mps) {
@@ -82,8 +84,11 @@ bool static_over(const std::vector<nav::DgpsFix> &dgps, int64_t t, double span_s
 
 } // namespace
 
-Alignment align_at(const PreparedInput &input, int64_t t, const Eigen::Vector3d &lever_arm_b) {
-    const auto &dgps = input.dgps;
+Alignment align_at(const std::vector<nav::ImuSample> &imu, std::span<const nav::DgpsFix> dgps, int64_t t,
+                   const Eigen::Vector3d &lever_arm_b) {
+    if (dgps.empty()) {
+        throw AdjustError("no DGPS fix to align the IMU data at " + format_gps_time(t));
+    }
     Alignment out;
     out.state.utime = t;
     const Eigen::Vector3d vel = dgps_velocity(dgps, t);
@@ -94,7 +99,7 @@ Alignment align_at(const PreparedInput &input, int64_t t, const Eigen::Vector3d 
         Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
         double T = 0.0;
         const int64_t end = t + nav::s_to_utime(kMaxStatic_s);
-        for (const auto &s : input.imu) {
+        for (const auto &s : imu) {
             if (s.utime <= t) {
                 continue;
             }

@@ -19,7 +19,9 @@
 
 #include <Eigen/Core>
 
+#include <span>
 #include <string>
+#include <vector>
 
 namespace geotraj::adjust {
 
@@ -28,7 +30,9 @@ struct Alignment {
     std::string method; // "static leveling and gyrocompassing" or "flight path"
 };
 
-// The initial state at time t_utime (which must lie within the DGPS data).
-Alignment align_at(const PreparedInput &input, int64_t t_utime, const Eigen::Vector3d &lever_arm_b);
+// The initial state at time t_utime from the DGPS fixes `dgps` (those of the stretch of IMU
+// data the time lies in: none from across a break) and the IMU samples.
+Alignment align_at(const std::vector<nav::ImuSample> &imu, std::span<const nav::DgpsFix> dgps, int64_t t_utime,
+                   const Eigen::Vector3d &lever_arm_b);
 
 } // namespace geotraj::adjust

@@ -205,9 +205,9 @@ TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &
         cov += noise_at(*req.previous, tau);
     }
     if (const BridgeNoise *b = req.bridge_at ? req.bridge_at(x[0].utime) : nullptr) {
-        // Inside a bridged gap the real samples either side pin the trajectory; in between, the
-        // interpolated rates err by (f_std, w_std) over the time u to the nearer real sample.
-        const double u = static_cast<double>(std::min(x[0].utime - b->begin_utime, b->end_utime - x[0].utime)) * 1e-6;
+        // Inside a bridged gap the interpolated rates err by (f_std, w_std) since the gap's start
+        // (after it, the process noise carries the step the whole gap left).
+        const double u = static_cast<double>(x[0].utime - b->begin_utime) * 1e-6;
         cov.block<3, 3>(0, 0).diagonal().array() += std::pow(0.5 * b->f_std_mps2 * u * u, 2);
         cov.block<3, 3>(3, 3).diagonal().array() += std::pow(b->f_std_mps2 * u, 2);
         cov.block<3, 3>(6, 6).diagonal().array() += std::pow(b->w_std_radps * u, 2);
@@ -265,7 +265,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only);
 
     std::size_t j = arc.dgps_begin;
-    // DGPS at the arc's start (first arc only): the initial states themselves.
+    // DGPS at the arc's start (first arc of a stretch only): the initial states themselves.
     std::vector<nav::NavState> x_now;
     auto current_states = [&]() {
         x_now.clear();
@@ -309,7 +309,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     noise_samples.push_back({0.0, x0.q_bn.toRotationMatrix(), Eigen::Vector3d::Zero()});
     Eigen::Vector3d dv_acc = Eigen::Vector3d::Zero();
     double dt_acc = 0.0;
-    double bridged_vel_var = 0.0, bridged_att_var = 0.0;
+    double bridged_pos_var = 0.0, bridged_vel_var = 0.0, bridged_att_var = 0.0;
     const auto &bridges = ctx.input.bridge_noise;
     auto bridge = std::upper_bound(bridges.begin(), bridges.end(), arc.imu_begin,
                                    [](std::size_t i, const BridgeNoise &b) { return i < b.imu_end; });
@@ -333,17 +333,18 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
         if (bridge != bridges.end() && bridge->imu_end == i + 1) {
             // the rate error is the same all through the gap: the velocity and attitude errors
             // grow with the gap's length, not with its square root
-            bridged_vel_var += std::pow(bridge->f_std_mps2 * bridge->gap_s(), 2);
-            bridged_att_var += std::pow(bridge->w_std_radps * bridge->gap_s(), 2);
+            bridged_pos_var += std::pow(0.5 * bridge->f_std_mps2 * bridge->gap_s * bridge->gap_s, 2);
+            bridged_vel_var += std::pow(bridge->f_std_mps2 * bridge->gap_s, 2);
+            bridged_att_var += std::pow(bridge->w_std_radps * bridge->gap_s, 2);
             ++bridge;
         }
         const double t_rel = static_cast<double>(s.utime - arc.start_utime) * 1e-6;
         if (t_rel >= noise_samples.back().t_s + 1.0 || i + 1 == arc.imu_end) {
             const Eigen::Matrix3d C = c.ins[0].nav.q_bn.toRotationMatrix();
-            noise_samples.push_back({t_rel, C, C * dv_acc / dt_acc, bridged_vel_var, bridged_att_var});
+            noise_samples.push_back({t_rel, C, C * dv_acc / dt_acc, bridged_pos_var, bridged_vel_var, bridged_att_var});
             dv_acc.setZero();
             dt_acc = 0.0;
-            bridged_vel_var = bridged_att_var = 0.0;
+            bridged_pos_var = bridged_vel_var = bridged_att_var = 0.0;
         }
 
         if (output != nullptr) {

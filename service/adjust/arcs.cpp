@@ -81,6 +81,18 @@ std::vector<Arc> make_arcs(const PreparedInput &input, double arc_length_s) {
     return arcs;
 }
 
+std::span<const nav::DgpsFix> stretch_fixes(const PreparedInput &input, const std::vector<Arc> &arcs, std::size_t k) {
+    std::size_t first = k, last = k;
+    while (first > 0 && !arcs[first].after_break) {
+        --first;
+    }
+    while (last + 1 < arcs.size() && !arcs[last + 1].after_break) {
+        ++last;
+    }
+    return std::span<const nav::DgpsFix>(input.dgps)
+        .subspan(arcs[first].dgps_begin, arcs[last].dgps_end - arcs[first].dgps_begin);
+}
+
 void check_stretches(const PreparedInput &input, const std::vector<Arc> &arcs) {
     constexpr std::size_t kMinFixes = 3;
     for (std::size_t k = 0; k < arcs.size();) {
@@ -90,11 +102,11 @@ void check_stretches(const PreparedInput &input, const std::vector<Arc> &arcs) {
         }
         const std::size_t fixes = arcs[end - 1].dgps_end - arcs[k].dgps_begin;
         if (fixes < kMinFixes && !input.breaks.empty()) {
-            throw AdjustError("the IMU data from " + format_gps_time(arcs[k].start_utime) + " to " +
-                              format_gps_time(arcs[end - 1].end_utime) + ", between IMU gaps too long to bridge, has " +
-                              std::to_string(fixes) + (fixes == 1 ? " DGPS fix" : " DGPS fixes") +
-                              ": too few to solve it on its own (at least " + std::to_string(kMinFixes) +
-                              "); raise max_imu_gap_s to bridge the gaps, or cut the data");
+            throw AdjustError(
+                "the IMU data from " + format_gps_time(arcs[k].start_utime) + " to " +
+                format_gps_time(arcs[end - 1].end_utime) + ", cut off by IMU gaps longer than max_imu_gap_s, has " +
+                std::to_string(fixes) + (fixes == 1 ? " DGPS fix" : " DGPS fixes") +
+                ": too few to solve it on its own (at least " + std::to_string(kMinFixes) + "); cut it from the data");
         }
         k = end;
     }

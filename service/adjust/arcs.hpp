@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace geotraj::adjust {
@@ -16,7 +17,7 @@ struct Arc {
     std::size_t imu_end = 0;    // one past the last
     int64_t start_utime = 0;    // time of the arc's initial state (start of imu_begin's interval)
     int64_t end_utime = 0;      // time of the last sample
-    std::size_t dgps_begin = 0; // DGPS fixes in (start, end] (the first arc also takes start itself)
+    std::size_t dgps_begin = 0; // DGPS fixes in (start, end]; the first arc of a stretch also takes start itself
     std::size_t dgps_end = 0;
     bool after_break = false; // the first arc after an IMU gap too long to bridge: no tie to the one before
 };
@@ -25,6 +26,9 @@ struct Arc {
 // half an arc joins the last full arc. Each break of the IMU data (a gap longer than
 // max_imu_gap_s) ends the arcs of the stretch before it.
 std::vector<Arc> make_arcs(const PreparedInput &input, double arc_length_s);
+
+// The DGPS fixes of the stretch of IMU data (between breaks) that arc k belongs to.
+std::span<const nav::DgpsFix> stretch_fixes(const PreparedInput &input, const std::vector<Arc> &arcs, std::size_t k);
 
 // Throws AdjustError when a stretch of IMU data between breaks has too few DGPS fixes to fix
 // its initial values on its own (fewer than 3 epochs for its 9 initial unknowns).

@@ -61,44 +61,51 @@ void bridge(const nav::ImuSample &a, const nav::ImuSample &b, int64_t missing, s
 }
 
 // What a bridge may miss: the true rate during the gap lies somewhere between the rates
-// either side, taken as uniform between them (variance (r_b - r_a)^2 / 12, spread over the
-// three axes).
-BridgeNoise bridge_noise(const nav::ImuSample &a, const nav::ImuSample &b, std::size_t imu_end) {
+// either side, taken as uniform between them (the variance of a uniform distribution,
+// (r_b - r_a)^2 / 12; Koch 1999, §2.4), spread over the three axes.
+BridgeNoise bridge_noise(const nav::ImuSample &a, const nav::ImuSample &b, double gap_s, std::size_t imu_end) {
     const Eigen::Vector3d df = b.dvel_b / b.dt_s - a.dvel_b / a.dt_s;
     const Eigen::Vector3d dw = b.dtheta_b / b.dt_s - a.dtheta_b / a.dt_s;
     BridgeNoise n;
     n.imu_end = imu_end;
     n.begin_utime = a.utime;
     n.end_utime = b.utime;
+    n.gap_s = gap_s;
     n.f_std_mps2 = df.norm() / std::sqrt(3.0 * 12.0);
     n.w_std_radps = dw.norm() / std::sqrt(3.0 * 12.0);
     return n;
 }
 
-// The IMU's own intervals against its time stamps over the samples without a gap. When they
-// disagree by more than half a sample over the mission, the time stamps (on the GNSS time
-// scale) are taken as the truth and every dt is rescaled by their ratio: the mechanization
-// then runs on the clock the DGPS fixes are on.
-void check_imu_clock(PreparedInput &out, const std::vector<char> &after_gap) {
+// The IMU's own intervals against its time stamps, as the ratio sum(dt) / elapsed time over the
+// consecutive samples without a gap between them, before any bridging. When they disagree by
+// more than half a sample over those intervals, the time stamps (on the GNSS time scale) are
+// taken as the truth: the mechanization is to run on the clock the DGPS fixes are on.
+struct ClockCheck {
+    double ratio = 1.0;
+    double ppm = 0.0;
+    bool rescale = false;
+};
+
+ClockCheck check_imu_clock(const std::vector<nav::ImuSample> &imu, double max_gap_s) {
     double sum_dt = 0.0, elapsed = 0.0;
-    for (std::size_t i = 1; i < out.imu.size(); ++i) {
-        if (!after_gap[i]) {
-            sum_dt += out.imu[i].dt_s;
-            elapsed += static_cast<double>(out.imu[i].utime - out.imu[i - 1].utime) * 1e-6;
+    std::size_t n = 0;
+    for (std::size_t i = 1; i < imu.size(); ++i) {
+        const double step_s = static_cast<double>(imu[i].utime - imu[i - 1].utime) * 1e-6;
+        const double gap_s = step_s - imu[i].dt_s;
+        if (std::llround(gap_s / imu[i].dt_s) == 0 && gap_s <= max_gap_s) {
+            sum_dt += imu[i].dt_s;
+            elapsed += step_s;
+            ++n;
         }
     }
-    if (!(elapsed > 0.0)) {
-        return;
+    ClockCheck c;
+    if (n == 0 || !(elapsed > 0.0)) {
+        return c;
     }
-    const double ratio = sum_dt / elapsed;
-    out.imu_clock_ppm = (ratio - 1.0) * 1e6;
-    const double nominal = sum_dt / static_cast<double>(out.imu.size());
-    if (std::abs(sum_dt - elapsed) > 0.5 * nominal) {
-        for (nav::ImuSample &s : out.imu) {
-            s.dt_s /= ratio;
-        }
-        out.imu_clock_corrected = true;
-    }
+    c.ratio = sum_dt / elapsed;
+    c.ppm = (c.ratio - 1.0) * 1e6;
+    c.rescale = std::abs(sum_dt - elapsed) > 0.5 * sum_dt / static_cast<double>(n);
+    return c;
 }
 
 double fix_std_scale(const AdjustConfig &config, int fix_type) {
@@ -109,7 +116,7 @@ double fix_std_scale(const AdjustConfig &config, int fix_type) {
         return config.dgps_std_scale_dgps;
     case 3: // FIX_FLOAT
         return config.dgps_std_scale_float;
-    default:
+    default: // FIX_FIXED
         return 1.0;
     }
 }
@@ -120,39 +127,40 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
     if (input.imu.size() < 2) {
         throw AdjustError("no IMU data: the mission has " + std::to_string(input.imu.size()) + " IMU samples");
     }
-    PreparedInput out;
-    out.imu.reserve(input.imu.size());
-    std::vector<char> after_gap; // per prepared sample: its interval follows a gap or is bridged
-    after_gap.reserve(input.imu.size());
-    for (std::size_t i = 0; i < input.imu.size(); ++i) {
-        const nav::ImuSample &s = input.imu[i];
+    for (const nav::ImuSample &s : input.imu) {
         check_imu_sample(s);
-        bool gap_before = i == 0;
+    }
+    PreparedInput out;
+    const ClockCheck clock = check_imu_clock(input.imu, config.max_imu_gap_s);
+    out.imu_clock_ppm = clock.ppm;
+    out.imu_clock_corrected = clock.rescale;
+    out.imu.reserve(input.imu.size());
+    nav::ImuSample p;
+    for (std::size_t i = 0; i < input.imu.size(); ++i) {
+        nav::ImuSample s = input.imu[i];
+        if (clock.rescale) {
+            s.dt_s /= clock.ratio;
+        }
         if (i > 0) {
-            const nav::ImuSample &p = input.imu[i - 1];
             if (s.utime <= p.utime) {
                 throw AdjustError("IMU time does not increase at " + format_gps_time(s.utime) +
                                   " (previous sample at " + format_gps_time(p.utime) + ")");
             }
             const double gap_s = static_cast<double>(s.utime - p.utime) * 1e-6 - s.dt_s;
             const auto missing = static_cast<int64_t>(std::llround(gap_s / s.dt_s));
-            if (gap_s > config.max_imu_gap_s) {
+            if (missing > 0 && gap_s > config.max_imu_gap_s) {
                 out.gaps.push_back({p.utime, missing, gap_s, false});
                 out.breaks.push_back(out.imu.size());
-                gap_before = true;
             } else if (missing > 0) {
                 bridge(p, s, missing, out.imu);
-                after_gap.resize(out.imu.size(), 1);
                 out.gaps.push_back({p.utime, missing, gap_s, true});
-                out.bridge_noise.push_back(bridge_noise(p, s, out.imu.size()));
+                out.bridge_noise.push_back(bridge_noise(p, s, gap_s, out.imu.size()));
                 out.imu_missing += missing;
-                gap_before = true;
             }
         }
         out.imu.push_back(s);
-        after_gap.push_back(gap_before ? 1 : 0);
+        p = s;
     }
-    check_imu_clock(out, after_gap);
 
     // The IMU data cover [start of the first interval, last sample], less the breaks.
     const int64_t t_begin = out.imu.front().utime - nav::s_to_utime(out.imu.front().dt_s);
@@ -172,6 +180,10 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
         if (i > 0 && input.dgps[i].utime <= input.dgps[i - 1].utime) {
             throw AdjustError("DGPS time does not increase at " + format_gps_time(f.utime));
         }
+        if (f.fix_type < 0 || f.fix_type > 4) {
+            throw AdjustError("DGPS fix at " + format_gps_time(f.utime) + " has fix_type " +
+                              std::to_string(f.fix_type) + ", not one of geotraj.dgps_t FIX_NONE..FIX_FIXED (0..4)");
+        }
         if (f.fix_type == 0) { // geotraj.dgps_t FIX_NONE: the receiver had no position
             ++out.dgps_counts.no_position;
             continue;
@@ -183,7 +195,7 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
             continue;
         }
         f.std_ned_m *= fix_std_scale(config, f.fix_type);
-        ++out.dgps_counts.used_by_fix[static_cast<std::size_t>(std::clamp(f.fix_type, 0, 4))];
+        ++out.dgps_counts.used_by_fix[static_cast<std::size_t>(f.fix_type)];
         out.dgps.push_back(f);
     }
     if (out.dgps.empty()) {
@@ -228,8 +240,9 @@ std::string describe_input(const PreparedInput &in) {
     };
     const InputFigures f = input_figures(in);
     if (f.imu_gaps_bridged > 0) {
+        const auto first = std::find_if(in.gaps.begin(), in.gaps.end(), [](const ImuGap &g) { return g.bridged; });
         add("bridged %" PRId64 " missing IMU samples in %" PRId64 " gaps (first after %s). ", in.imu_missing,
-            f.imu_gaps_bridged, format_gps_time(in.gaps.front().after_utime).c_str());
+            f.imu_gaps_bridged, format_gps_time(first->after_utime).c_str());
     }
     for (const ImuGap &gap : in.gaps) {
         if (!gap.bridged) {

@@ -41,7 +41,7 @@ public:
 
     struct Solution {
         Eigen::VectorXd dy;    // corrections, global layout
-        Covariance covariance; // of the undamped system (lambda = 0) when requested
+        Covariance covariance; // of the system solved (damped when lambda > 0), when requested
     };
 
     // Solves (N + lambda diag(N)) dy = n (Levenberg-Marquardt damping for lambda > 0) and,

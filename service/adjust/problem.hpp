@@ -37,11 +37,10 @@ struct ImuGap {
 struct BridgeNoise {
     std::size_t imu_end = 0;  // one past the last interpolated sample
     int64_t begin_utime = 0;  // the last real sample before the gap
-    int64_t end_utime = 0;    // the first real sample after it (end of its interval)
+    int64_t end_utime = 0;    // the first real sample after it
     double f_std_mps2 = 0.0;  // error of the interpolated specific force, per axis
     double w_std_radps = 0.0; // error of the interpolated angular rate, per axis
-
-    double gap_s() const { return static_cast<double>(end_utime - begin_utime) * 1e-6; }
+    double gap_s = 0.0;       // time without samples (ImuGap::duration_s)
 };
 
 // The DGPS fixes of the input by what was done with them.

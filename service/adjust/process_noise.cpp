@@ -32,6 +32,7 @@ std::vector<Matrix9d> propagate_process_noise(const std::vector<NoiseSample> &sa
             const Matrix15d Phi = Matrix15d::Identity() + Fh + 0.5 * Fh * Fh;
             const Matrix15d Qd = 0.5 * h * (Phi * Q * Phi.transpose() + Q);
             P = Phi * P * Phi.transpose() + Qd;
+            P.block<3, 3>(0, 0).diagonal().array() += samples[j].bridged_pos_var_m2;
             P.block<3, 3>(3, 3).diagonal().array() += samples[j].bridged_vel_var_m2ps2;
             P.block<3, 3>(6, 6).diagonal().array() += samples[j].bridged_att_var_rad2;
         }

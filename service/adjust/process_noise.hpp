@@ -12,7 +12,8 @@
 // first-order Gauss-Markov bias over times much shorter than tau; Groves eq. 14.85).
 // Discretized per step h: Phi = I + F h + (F h)^2 / 2, Q_d = (Phi Q Phi^T + Q) h / 2
 // (Groves eq. 3.33, 3.46). The error of bridged samples enters as a step in the velocity and
-// attitude variances at the sample after the bridge.
+// attitude variances (and the position the velocity error drove meanwhile) at the sample
+// after the bridge.
 #pragma once
 
 #include "service/adjust/adjust_config.hpp"
@@ -30,6 +31,7 @@ struct NoiseSample {
     Eigen::Matrix3d C_bn = Eigen::Matrix3d::Identity(); // attitude
     Eigen::Vector3d f_n = Eigen::Vector3d::Zero();      // specific force in n, m/s^2
     // Errors of bridged IMU samples since the previous sample (BridgeNoise), per axis.
+    double bridged_pos_var_m2 = 0.0;
     double bridged_vel_var_m2ps2 = 0.0;
     double bridged_att_var_rad2 = 0.0;
 };

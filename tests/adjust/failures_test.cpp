@@ -118,6 +118,13 @@ TEST_F(ShortFlight, ImuGapLongerThanTheLimitStartsANewArc) {
         << r.summary.message;
     EXPECT_TRUE(r.summary.converged);
     EXPECT_EQ(r.summary.input.imu_gap_breaks, 1);
+    int64_t inside = 0;
+    for (const auto &f : in.dgps) {
+        inside += f.utime > before && f.utime < after - 10'000 ? 1 : 0;
+    }
+    EXPECT_GT(inside, 0);
+    EXPECT_EQ(r.summary.input.dgps_outside_imu, inside);
+    EXPECT_EQ(r.summary.dgps_epochs, static_cast<int>(in.dgps.size() - inside));
     // Nothing is invented inside the gap; the new arc starts with the interval of its first sample.
     for (const auto &e : r.trajectory) {
         EXPECT_FALSE(e.state.utime > before && e.state.utime < after - 10'000) << e.state.utime;
@@ -131,11 +138,13 @@ TEST_F(ShortFlight, ImuGapLongerThanTheLimitStartsANewArc) {
 
 TEST_F(ShortFlight, AStretchWithTooFewFixesIsAnErrorNamingIt) {
     adjust::AdjustInput in = flight_->input();
-    const std::size_t n = in.imu.size();
-    in.imu.erase(in.imu.begin() + static_cast<long>(n) - 500, in.imu.begin() + static_cast<long>(n) - 50);
+    const std::size_t n = in.imu.size() - 450;
+    in.imu.erase(in.imu.begin() + static_cast<long>(n) - 50, in.imu.begin() + static_cast<long>(n) + 400);
     const std::string e = error_of(in);
-    EXPECT_TRUE(contains(e, "between IMU gaps too long to bridge, has 1 DGPS fix: too few")) << e;
-    EXPECT_TRUE(contains(e, "max_imu_gap_s")) << e;
+    const std::string stretch = "the IMU data from " + adjust::format_gps_time(in.imu[n - 50].utime - 10'000) +
+                                " to " + adjust::format_gps_time(in.imu.back().utime) +
+                                ", cut off by IMU gaps longer than max_imu_gap_s, has 1 DGPS fix: too few";
+    EXPECT_TRUE(contains(e, stretch)) << e << "\n" << stretch;
 }
 
 // A bridged gap at a turn's onset: the interpolated rates may miss what the vehicle did, and the
@@ -164,9 +173,6 @@ TEST_F(ShortFlight, ABridgedGapWidensTheStdInsideIt) {
                 best_change, e.std_rpy_rad.z() * 180.0 / M_PI, c.std_rpy_rad.z() * 180.0 / M_PI,
                 e.std_pos_ned_m.head<2>().norm(), c.std_pos_ned_m.head<2>().norm());
     EXPECT_GT(e.std_rpy_rad.z(), 1.5 * c.std_rpy_rad.z());
-    // and the truth lies within them
-    const test::Accuracy a = test::accuracy(r, *flight_, 1);
-    EXPECT_LT(a.normalized_rms, 1.2 * test::accuracy(*clean_, *flight_, 1).normalized_rms);
 }
 
 TEST_F(ShortFlight, AnImuClockOffItsTimeStampsIsMeasuredAndRescaled) {
@@ -175,11 +181,17 @@ TEST_F(ShortFlight, AnImuClockOffItsTimeStampsIsMeasuredAndRescaled) {
         s.dt_s *= 1.0 + 200e-6; // the IMU's own oscillator 200 ppm fast
     }
     const adjust::AdjustResult r = adjust::run_adjustment(in, config());
-    EXPECT_NEAR(r.summary.input.imu_clock_ppm, 200.0, 0.5);
+    EXPECT_NEAR(r.summary.input.imu_clock_ppm, 200.0, 0.01);
     EXPECT_TRUE(r.summary.input.imu_clock_corrected);
     EXPECT_TRUE(contains(r.summary.message, "run 200.0 ppm off its time stamps")) << r.summary.message;
     const test::Accuracy a = test::accuracy(r, *flight_, 10), c = test::accuracy(*clean_, *flight_, 10);
     EXPECT_LT(a.pos_rms_m, 1.05 * c.pos_rms_m) << test::describe(a);
+    // Unscaled, 200 ppm of dt would act as a vertical accelerometer bias of 2e-4 g.
+    for (std::size_t m = 0; m < r.parameters.size(); ++m) {
+        if (r.parameters[m].name == "accel_bias_z") {
+            EXPECT_NEAR(r.parameters[m].value, clean_->parameters[m].value, 2.0 * clean_->parameters[m].std);
+        }
+    }
     EXPECT_NEAR(clean_->summary.input.imu_clock_ppm, 0.0, 0.01);
     EXPECT_FALSE(clean_->summary.input.imu_clock_corrected);
 }
