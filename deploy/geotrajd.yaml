@@ -28,6 +28,16 @@ recorder:
   flush_interval_ms: 100
   # Interval of the status_t heartbeat, s.
   heartbeat_s: 1
+  # Who may speak (README, "Who may speak"): LCM multicast authenticates no one, and these
+  # names are what a message says of itself; ttl=0 above is the boundary against intent.
+  # The platforms (imu_t / dgps_t / mission_t source) whose samples and missions are recorded;
+  # [] records every platform. Others are dropped and counted (source_not_allowed).
+  sources: []
+  # The names that may send mission_t: the platforms' flight management for OPEN, CLOSE and
+  # ABORT (the platform's name; it must be in `sources` too) and the requesters of REPROCESS
+  # (`geotraj process --as NAME`, by default the user's login name); [] lets every name.
+  # Others are dropped and counted (control_not_allowed). E.g. [D-GEOT, D-GEOA, alice].
+  control_sources: []
 
 worker:
   # Process closed missions in this service (false: only record; jobs wait in the queue).

@@ -39,6 +39,30 @@ double number(const std::string &path, const YAML::Node &node, const std::string
     return value;
 }
 
+// A list of distinct, non-empty names ([] or no key: none).
+std::vector<std::string> name_list(const std::string &path, const YAML::Node &node, const std::string &key) {
+    if (node.IsNull()) {
+        return {};
+    }
+    if (!node.IsSequence()) {
+        config_error(path, node, "'" + key + "' must be a list of names, e.g. [D-GEOT, D-GEOA]");
+    }
+    std::vector<std::string> names;
+    for (const auto &item : node) {
+        const std::string name = scalar(path, item, key);
+        if (name.empty()) {
+            config_error(path, item, "'" + key + "' holds an empty name");
+        }
+        for (const std::string &earlier : names) {
+            if (earlier == name) {
+                config_error(path, item, "'" + key + "' lists '" + name + "' twice");
+            }
+        }
+        names.push_back(name);
+    }
+    return names;
+}
+
 // Calls fn(key, value) for each entry of a mapping section; rejects keys not in `known`.
 template <class Fn>
 void for_each_entry(const std::string &path, const YAML::Node &section, const std::string &name,
@@ -110,8 +134,14 @@ DaemonConfig load_config(const std::string &path) {
                            });
         } else if (key == "recorder") {
             for_each_entry(path, v, key,
-                           {"auto_close_s", "queue_capacity", "lcm_queue_capacity", "flush_interval_ms", "heartbeat_s"},
+                           {"auto_close_s", "queue_capacity", "lcm_queue_capacity", "flush_interval_ms", "heartbeat_s",
+                            "sources", "control_sources"},
                            [&](const std::string &k, const YAML::Node &n) {
+                               if (k == "sources" || k == "control_sources") {
+                                   (k == "sources" ? c.recorder.sources : c.recorder.control_sources) =
+                                       name_list(path, n, "recorder." + k);
+                                   return;
+                               }
                                const double x = number(path, n, k);
                                if (k == "auto_close_s") {
                                    c.recorder.auto_close_after = std::chrono::milliseconds(std::llround(x * 1000));

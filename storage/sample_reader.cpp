@@ -3,6 +3,8 @@
 #include "storage/database.hpp"
 #include "storage/error.hpp"
 
+#include <algorithm>
+
 namespace geotraj::storage {
 
 namespace {
@@ -53,18 +55,40 @@ template <class Row> std::vector<Row> collect(Cursor<Row> cursor) {
     return out;
 }
 
-template <class Row>
-std::optional<Row> last_row(Database &db, std::string_view sql, std::string_view what, int64_t mission_id,
-                            void (*decode)(const Statement &, Row &)) {
+void bind_all(Statement &st, int64_t mission_id) { st.bind(1, mission_id); }
+void bind_all(Statement &st, int64_t mission_id, int64_t second) {
+    st.bind(1, mission_id);
+    st.bind(2, second);
+}
+
+// The first row the query gives for its parameters (?1 the mission, ?2 a time or a limit).
+template <class Row, class... Params>
+std::optional<Row> first_row(Database &db, std::string_view sql, std::string_view what,
+                             void (*decode)(const Statement &, Row &), Params... params) {
     Statement &st = db.cached(sql, what);
     StatementReset reset(st);
-    st.bind(1, mission_id);
+    bind_all(st, params...);
     if (!st.step()) {
         return std::nullopt;
     }
     Row row;
     decode(st, row);
     return row;
+}
+
+// The last `n` rows of a query ordered by time descending, in time order.
+template <class Row>
+std::vector<Row> last_rows(Database &db, std::string_view sql, std::string_view what, int64_t mission_id, size_t n,
+                           void (*decode)(const Statement &, Row &)) {
+    Statement &st = db.cached(sql, what);
+    StatementReset reset(st);
+    bind_all(st, mission_id, static_cast<int64_t>(n));
+    std::vector<Row> out;
+    while (st.step()) {
+        decode(st, out.emplace_back());
+    }
+    std::reverse(out.begin(), out.end());
+    return out;
 }
 
 int64_t count(Database &db, std::string_view sql, std::string_view what, int64_t mission_id, TimeRange range) {
@@ -125,15 +149,37 @@ int64_t SampleReader::count_dgps(int64_t mission_id, TimeRange range) {
 }
 
 std::optional<ImuRow> SampleReader::last_imu(int64_t mission_id) {
-    return last_row<ImuRow>(db_,
-                            "SELECT " IMU_COLUMNS " FROM imu_samples WHERE mission_id = ?1 ORDER BY utime DESC LIMIT 1",
-                            "read last IMU sample", mission_id, decode_imu);
+    return first_row<ImuRow>(
+        db_, "SELECT " IMU_COLUMNS " FROM imu_samples WHERE mission_id = ?1 ORDER BY utime DESC LIMIT 1",
+        "read last IMU sample", decode_imu, mission_id);
 }
 
 std::optional<DgpsRow> SampleReader::last_dgps(int64_t mission_id) {
-    return last_row<DgpsRow>(
+    return first_row<DgpsRow>(
         db_, "SELECT " DGPS_COLUMNS " FROM dgps_fixes WHERE mission_id = ?1 ORDER BY utime DESC LIMIT 1",
-        "read last DGPS fix", mission_id, decode_dgps);
+        "read last DGPS fix", decode_dgps, mission_id);
+}
+
+std::vector<ImuRow> SampleReader::last_imu(int64_t mission_id, size_t n) {
+    return last_rows<ImuRow>(
+        db_, "SELECT " IMU_COLUMNS " FROM imu_samples WHERE mission_id = ?1 ORDER BY utime DESC LIMIT ?2",
+        "read last IMU samples", mission_id, n, decode_imu);
+}
+
+std::vector<DgpsRow> SampleReader::last_dgps(int64_t mission_id, size_t n) {
+    return last_rows<DgpsRow>(
+        db_, "SELECT " DGPS_COLUMNS " FROM dgps_fixes WHERE mission_id = ?1 ORDER BY utime DESC LIMIT ?2",
+        "read last DGPS fixes", mission_id, n, decode_dgps);
+}
+
+std::optional<ImuRow> SampleReader::imu_at(int64_t mission_id, int64_t utime) {
+    return first_row<ImuRow>(db_, "SELECT " IMU_COLUMNS " FROM imu_samples WHERE mission_id = ?1 AND utime = ?2",
+                             "read IMU sample at a time", decode_imu, mission_id, utime);
+}
+
+std::optional<DgpsRow> SampleReader::dgps_at(int64_t mission_id, int64_t utime) {
+    return first_row<DgpsRow>(db_, "SELECT " DGPS_COLUMNS " FROM dgps_fixes WHERE mission_id = ?1 AND utime = ?2",
+                              "read DGPS fix at a time", decode_dgps, mission_id, utime);
 }
 
 } // namespace geotraj::storage

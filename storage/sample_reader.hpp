@@ -7,6 +7,7 @@
 #include "storage/samples.hpp"
 #include "storage/time_range.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -39,6 +40,14 @@ public:
     // The last committed sample of a mission (a restarted recorder resumes after it).
     std::optional<ImuRow> last_imu(int64_t mission_id);
     std::optional<DgpsRow> last_dgps(int64_t mission_id);
+
+    // The last `n` committed samples of a mission, in time order (fewer when it holds fewer).
+    std::vector<ImuRow> last_imu(int64_t mission_id, size_t n);
+    std::vector<DgpsRow> last_dgps(int64_t mission_id, size_t n);
+
+    // The sample stored at exactly `utime`, if any.
+    std::optional<ImuRow> imu_at(int64_t mission_id, int64_t utime);
+    std::optional<DgpsRow> dgps_at(int64_t mission_id, int64_t utime);
 
 private:
     Database &db_;

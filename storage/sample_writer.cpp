@@ -121,6 +121,38 @@ size_t SampleWriter::discard() {
     return n;
 }
 
+bool SampleWriter::remove_imu(int64_t mission_id, int64_t utime) {
+    return remove_row("DELETE FROM imu_samples WHERE mission_id = ?1 AND utime = ?2",
+                      "UPDATE missions SET imu_count = imu_count - 1, updated_utime = ?2 WHERE id = ?1",
+                      "remove IMU sample", mission_id, utime);
+}
+
+bool SampleWriter::remove_dgps(int64_t mission_id, int64_t utime) {
+    return remove_row("DELETE FROM dgps_fixes WHERE mission_id = ?1 AND utime = ?2",
+                      "UPDATE missions SET dgps_count = dgps_count - 1, updated_utime = ?2 WHERE id = ?1",
+                      "remove DGPS fix", mission_id, utime);
+}
+
+bool SampleWriter::remove_row(std::string_view delete_sql, std::string_view count_sql, std::string_view what,
+                              int64_t mission_id, int64_t utime) {
+    Transaction tx(db_);
+    Statement &del = db_.cached(delete_sql, what);
+    StatementReset reset_delete(del);
+    del.bind(1, mission_id);
+    del.bind(2, utime);
+    del.run();
+    if (db_.changes() != 1) {
+        return false; // nothing deleted: the transaction rolls back empty
+    }
+    Statement &update = db_.cached(count_sql, what);
+    StatementReset reset_update(update);
+    update.bind(1, mission_id);
+    update.bind(2, db_.now_utime());
+    update.run();
+    tx.commit();
+    return true;
+}
+
 void SampleWriter::commit_buffer() {
     if (imu_.empty() && dgps_.empty()) {
         return;

@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 namespace geotraj::storage {
@@ -56,12 +57,20 @@ public:
     // Drops the buffered rows without storing them; returns how many there were.
     size_t discard();
 
+    // Deletes a committed sample (one the recorder found to be implausible after it was
+    // stored) and updates the mission's count, in one transaction. Returns whether there was
+    // such a row. Buffered rows are not looked at.
+    bool remove_imu(int64_t mission_id, int64_t utime);
+    bool remove_dgps(int64_t mission_id, int64_t utime);
+
     size_t buffered() const { return imu_.size() + dgps_.size(); }
     // Everything committed by this writer.
     const WriteCounts &totals() const { return totals_; }
 
 private:
     void commit_buffer();
+    bool remove_row(std::string_view delete_sql, std::string_view count_sql, std::string_view what, int64_t mission_id,
+                    int64_t utime);
 
     Database &db_;
     SampleWriterOptions options_;

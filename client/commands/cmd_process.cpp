@@ -1,7 +1,9 @@
 // `geotraj process MISSION [--set key=value ...] [--wait]`: asks geotrajd over LCM to
 // (re)process a closed mission (mission_t REPROCESS with the overrides as settings). geotrajd
 // queues a new job and keeps every earlier solution. The command confirms the job in the
-// database; with --wait it blocks until the job's solution is published and prints it.
+// database; with --wait it blocks until the job's solution is published and prints it. The
+// request's source names the requester (--as, by default the user's login name): geotrajd acts
+// on it only when that name is in its recorder.control_sources (or the list is empty).
 #include "client/cli/adjust_config_file.hpp"
 #include "client/cli/database_access.hpp"
 #include "client/cli/progress.hpp"
@@ -18,6 +20,9 @@
 #include <geotraj/solution_t.hpp>
 
 #include <nlohmann/json.hpp>
+
+#include <pwd.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -40,7 +45,16 @@ struct ProcessOptions {
     bool wait = false;
     bool json = false;
     double timeout_s = -1.0; // < 0: the default of the mode
+    std::string requester;   // empty: the login name
 };
+
+// The name of the user running the command (the passwd entry of the effective uid).
+std::string login_name() {
+    if (const passwd *pw = getpwuid(geteuid()); pw != nullptr && pw->pw_name != nullptr && *pw->pw_name != '\0') {
+        return pw->pw_name;
+    }
+    return "uid" + std::to_string(geteuid());
+}
 
 std::string seconds_text(double s) {
     std::ostringstream out;
@@ -61,11 +75,12 @@ storage::Settings checked_settings(const std::vector<std::string> &key_values) {
     return settings;
 }
 
-geotraj::mission_t reprocess_request(const storage::MissionRow &mission, const storage::Settings &settings) {
+geotraj::mission_t reprocess_request(const storage::MissionRow &mission, const storage::Settings &settings,
+                                     const std::string &requester) {
     geotraj::mission_t msg{};
     msg.utime = storage::system_clock_utime();
     msg.mission = mission.name;
-    msg.source = mission.source;
+    msg.source = requester; // for REPROCESS the source names who asks (service/recorder/source_filter.hpp)
     msg.action = geotraj::mission_t::REPROCESS;
     msg.num_settings = static_cast<int32_t>(settings.size());
     for (const auto &[key, value] : settings) {
@@ -134,7 +149,8 @@ int run_process(const ProcessOptions &o) {
     const ServiceEndpoint endpoint = resolve_endpoint(o.service);
     const auto lcm = connect(endpoint);
     Inbox<geotraj::solution_t> solutions(*lcm, endpoint.solution_channel); // before asking: miss nothing
-    const geotraj::mission_t request = reprocess_request(mission, settings);
+    const geotraj::mission_t request =
+        reprocess_request(mission, settings, o.requester.empty() ? login_name() : o.requester);
     if (lcm->publish(endpoint.mission_channel, &request) != 0) {
         throw std::runtime_error("publishing the request on " + endpoint.mission_channel + " failed");
     }
@@ -237,6 +253,9 @@ Command add_process_command(CLI::App &app) {
     cmd->add_option("--set", opts->settings, "override one engine setting for this run, key=value (repeatable)");
     cmd->add_flag("--wait", opts->wait, "block until the solution is published and print its summary");
     cmd->add_flag("--json", opts->json, "print JSON");
+    cmd->add_option(
+        "--as", opts->requester,
+        "the name the request is sent under (geotrajd's recorder.control_sources; default: your login name)");
     cmd->add_option("--timeout", opts->timeout_s,
                     "seconds to wait for geotrajd (default 30; with --wait 3600, for the whole job)")
         ->check(CLI::NonNegativeNumber);

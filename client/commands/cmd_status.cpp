@@ -46,10 +46,15 @@ nlohmann::json to_json(const geotraj::status_t &s) {
          {{"undecodable", s.rejected_undecodable},
           {"invalid", s.rejected_invalid},
           {"duplicate", s.rejected_duplicate},
+          {"conflicting", s.rejected_conflicting},
           {"out_of_order", s.rejected_out_of_order},
+          {"implausible_time", s.rejected_implausible_time},
           {"no_mission", s.rejected_no_mission},
-          {"queue_full", s.rejected_queue_full}}},
+          {"queue_full", s.rejected_queue_full},
+          {"source_not_allowed", s.rejected_source_not_allowed},
+          {"control_not_allowed", s.rejected_control_not_allowed}}},
         {"missing_by_seq", s.missing_by_seq},
+        {"imu_time_gaps", s.imu_time_gaps},
         {"queue_depth", s.queue_depth},
         {"jobs",
          {{"queued", s.jobs_queued}, {"running", s.jobs_running}, {"done", s.jobs_done}, {"failed", s.jobs_failed}}}};
@@ -72,9 +77,12 @@ void print_text(const geotraj::status_t &s) {
     std::cout << "received: " << s.imu_received << " IMU, " << s.dgps_received << " DGPS; stored: " << s.imu_stored
               << " IMU, " << s.dgps_stored << " DGPS\n";
     std::cout << "rejected: " << s.rejected_undecodable << " undecodable, " << s.rejected_invalid << " invalid, "
-              << s.rejected_duplicate << " duplicate, " << s.rejected_out_of_order << " out of order, "
-              << s.rejected_no_mission << " outside a mission, " << s.rejected_queue_full << " queue full\n";
-    std::cout << "missing by sequence number: " << s.missing_by_seq << "\n";
+              << s.rejected_duplicate << " duplicate, " << s.rejected_conflicting << " conflicting, "
+              << s.rejected_out_of_order << " out of order, " << s.rejected_implausible_time << " implausible time, "
+              << s.rejected_no_mission << " outside a mission, " << s.rejected_queue_full << " queue full, "
+              << s.rejected_source_not_allowed << " source not allowed, " << s.rejected_control_not_allowed
+              << " control not allowed\n";
+    std::cout << "missing by sequence number: " << s.missing_by_seq << "; IMU time gaps: " << s.imu_time_gaps << "\n";
     std::cout << "writer queue: " << s.queue_depth << " messages\n";
     std::cout << "jobs: " << s.jobs_queued << " queued, " << s.jobs_running << " running, " << s.jobs_done << " done, "
               << s.jobs_failed << " failed\n";

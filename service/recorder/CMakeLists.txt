@@ -2,12 +2,16 @@
 # May use: storage, lcmtypes.
 add_library(geotraj_recorder
     ingest.cpp
+    interval_estimate.cpp
     mission_book.cpp
+    packet_decode.cpp
     plausibility.cpp
     rate_limited_log.cpp
     recorder.cpp
+    recorder_stats.cpp
     sample_conversion.cpp
-    series_check.cpp
+    series_sample.cpp
+    source_filter.cpp
     status_message.cpp
 )
 target_include_directories(geotraj_recorder PUBLIC ${PROJECT_SOURCE_DIR})

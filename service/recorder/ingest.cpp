@@ -2,10 +2,13 @@
 
 #include "service/recorder/plausibility.hpp"
 #include "service/recorder/sample_conversion.hpp"
+#include "service/recorder/series_sample.hpp"
 #include "storage/error.hpp"
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <string>
 
@@ -14,89 +17,161 @@ namespace {
 
 template <class... F> struct Overload : F... { using F::operator()...; };
 
-std::string describe(const char *kind, const std::string &source, int64_t utime, int64_t seq) {
-    return std::string(kind) + " of '" + source + "' at utime " + std::to_string(utime) + " seq " + std::to_string(seq);
+const char *sample_name(Kind kind) { return kind == Kind::Imu ? "IMU sample" : "DGPS fix"; }
+
+std::string describe(Kind kind, const std::string &source, int64_t utime, int64_t seq) {
+    return std::string(sample_name(kind)) + " of '" + source + "' at utime " + std::to_string(utime) + " seq " +
+           std::to_string(seq);
+}
+
+std::string seconds(int64_t us) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.6g s", static_cast<double>(us) * 1e-6);
+    return buf;
+}
+
+std::optional<storage::ImuRow> stored_at(storage::SampleReader &reader, const storage::ImuRow &row) {
+    return reader.imu_at(row.mission_id, row.utime);
+}
+std::optional<storage::DgpsRow> stored_at(storage::SampleReader &reader, const storage::DgpsRow &row) {
+    return reader.dgps_at(row.mission_id, row.utime);
+}
+bool remove(storage::SampleWriter &writer, const storage::ImuRow &row) {
+    return writer.remove_imu(row.mission_id, row.utime);
+}
+bool remove(storage::SampleWriter &writer, const storage::DgpsRow &row) {
+    return writer.remove_dgps(row.mission_id, row.utime);
 }
 
 } // namespace
 
 Ingest::Ingest(storage::Database &db, const RecorderConfig &config, RecorderCounters &counters)
-    : config_(config), counters_(counters), writer_(db), book_(db), log_(config.log_interval),
+    : config_(config), counters_(counters), writer_(db), reader_(db), book_(db), log_(config.log_interval),
       last_flush_(std::chrono::steady_clock::now()) {}
 
-void Ingest::process(const InboundMessage &message, SteadyTime now) {
+void Ingest::process(const InboundMessage &message) {
+    const SteadyTime received = message.received;
     try {
-        std::visit(Overload{[&](const geotraj::imu_t &m) { on_imu(m, now); },
-                            [&](const geotraj::dgps_t &m) { on_dgps(m, now); },
-                            [&](const geotraj::mission_t &m) { on_mission(m, now); }},
-                   message);
+        std::visit(Overload{[&](const geotraj::imu_t &m) { on_imu(m, received); },
+                            [&](const geotraj::dgps_t &m) { on_dgps(m, received); },
+                            [&](const geotraj::mission_t &m) { on_mission(m, received); }},
+                   message.message);
     } catch (const std::exception &e) {
         spdlog::error("message not handled: {}", e.what());
     }
 }
 
-bool Ingest::ordered(SeriesCheck &series, int64_t utime, int64_t seq, const char *kind, const std::string &source,
-                     int64_t mission_id, size_t series_index) {
-    int64_t missing = 0;
-    switch (series.check(utime, seq, missing)) {
-    case Order::Duplicate:
-        ++counters_.rejected_duplicate;
-        log_.warn("duplicate sample", describe(kind, source, utime, seq));
-        return false;
-    case Order::OutOfOrder:
-        ++counters_.rejected_out_of_order;
-        log_.warn("out-of-order sample", describe(kind, source, utime, seq));
-        return false;
-    case Order::Accept:
+void Ingest::reject(Kind kind, Reason reason, const std::string &detail) {
+    counters_.reject(kind, reason);
+    log_.warn(to_string(reason), detail);
+}
+
+template <class Row> Reason Ingest::earlier(const Row &row) {
+    std::optional<Row> stored = stored_at(reader_, row);
+    if (!stored && writer_.buffered() > 0) { // it may be among the rows not yet committed
+        flush();
+        stored = stored_at(reader_, row);
+    }
+    if (!stored) {
+        return Reason::OutOfOrder;
+    }
+    return same_measurement(row, *stored) ? Reason::Duplicate : Reason::Conflicting;
+}
+
+template <class Row>
+void Ingest::take(Kind kind, OpenMission &mission, SeriesCheck<Row> &series, const Row &row, SteadyTime received) {
+    const SeriesOutcome<Row> outcome = series.check(row, received);
+    const auto what = [&] { return describe(kind, mission.source, row.utime, row.seq); };
+    switch (outcome.verdict) {
+    case Verdict::Duplicate:
+        reject(kind, Reason::Duplicate, what() + ": the same as the one received before");
+        return;
+    case Verdict::Conflicting:
+        reject(kind, Reason::Conflicting, what() + ": the same time as the one received before, other values");
+        return;
+    case Verdict::Earlier: {
+        const Reason reason = earlier(row);
+        if (reason == Reason::Duplicate) {
+            reject(kind, reason, what() + ": already stored");
+        } else if (reason == Reason::Conflicting) {
+            reject(kind, reason, what() + ": another sample with other values is stored at its time");
+        } else {
+            reject(kind, reason,
+                   what() + ": earlier than the latest, at utime " + std::to_string(series.reference()->utime));
+        }
+        return;
+    }
+    case Verdict::Accepted:
+    case Verdict::Held:
         break;
     }
-    if (missing > 0) {
-        counters_.missing_by_seq += missing;
-        missing_pending_[mission_id][series_index] += missing;
-        log_.warn("sequence gap", std::to_string(missing) + " missing before " + describe(kind, source, utime, seq));
-    }
-    return true;
+    mission.last_activity = received;
+    apply(kind, mission, outcome);
 }
 
-void Ingest::on_imu(const geotraj::imu_t &msg, SteadyTime now) {
+template <class Row> void Ingest::apply(Kind kind, OpenMission &mission, const SeriesOutcome<Row> &outcome) {
+    for (const Row &row : outcome.store) {
+        writer_.add(row);
+    }
+    if (outcome.missing_by_seq > 0 && !outcome.store.empty()) {
+        counters_.missing_by_seq += outcome.missing_by_seq;
+        missing_pending_[mission.id][kind == Kind::Imu ? 0 : 1] += outcome.missing_by_seq;
+        const Row &first = outcome.store.front();
+        log_.warn("sequence gap", std::to_string(outcome.missing_by_seq) + " missing before " +
+                                      describe(kind, mission.source, first.utime, first.seq));
+    }
+    if (kind == Kind::Imu) {
+        for (const int64_t gap_us : outcome.gaps_us) {
+            ++counters_.imu_time_gaps;
+            log_.warn("IMU time gap", seconds(gap_us) + " without a sample of '" + mission.source + "' (mission '" +
+                                          mission.name + "')");
+        }
+    }
+    for (const RejectedSample<Row> &r : outcome.implausible) {
+        std::string detail = describe(kind, mission.source, r.row.utime, r.row.seq) + ": " + seconds(r.step_us) +
+                             " after the sample before it, and the samples that followed did not continue it";
+        if (r.stored && remove(writer_, r.row)) {
+            detail += " (stored before the restart: removed from the mission)";
+        }
+        reject(kind, Reason::ImplausibleTime, detail);
+    }
+}
+
+void Ingest::finish(OpenMission &mission) {
+    apply(Kind::Imu, mission, mission.imu.finish());
+    apply(Kind::Dgps, mission, mission.dgps.finish());
+}
+
+void Ingest::on_imu(const geotraj::imu_t &msg, SteadyTime received) {
     if (const std::string why = implausible(msg); !why.empty()) {
-        ++counters_.rejected_invalid;
-        log_.warn("invalid sample", describe("IMU sample", msg.source, msg.utime, msg.seq) + ": " + why);
+        reject(Kind::Imu, Reason::Invalid, describe(Kind::Imu, msg.source, msg.utime, msg.seq) + ": " + why);
         return;
     }
     OpenMission *mission = book_.find(msg.source);
     if (mission == nullptr) {
-        ++counters_.rejected_no_mission;
-        log_.warn("no open mission", describe("IMU sample", msg.source, msg.utime, msg.seq));
+        reject(Kind::Imu, Reason::NoMission, describe(Kind::Imu, msg.source, msg.utime, msg.seq));
         return;
     }
-    if (!ordered(mission->imu, msg.utime, msg.seq, "IMU sample", msg.source, mission->id, 0)) {
-        return;
-    }
-    mission->last_activity = now;
-    writer_.add(to_row(msg, mission->id));
+    take(Kind::Imu, *mission, mission->imu, to_row(msg, mission->id), received);
 }
 
-void Ingest::on_dgps(const geotraj::dgps_t &msg, SteadyTime now) {
+void Ingest::on_dgps(const geotraj::dgps_t &msg, SteadyTime received) {
     if (const std::string why = implausible(msg); !why.empty()) {
-        ++counters_.rejected_invalid;
-        log_.warn("invalid sample", describe("DGPS fix", msg.source, msg.utime, msg.seq) + ": " + why);
+        reject(Kind::Dgps, Reason::Invalid, describe(Kind::Dgps, msg.source, msg.utime, msg.seq) + ": " + why);
         return;
     }
     OpenMission *mission = book_.find(msg.source);
     if (mission == nullptr) {
-        ++counters_.rejected_no_mission;
-        log_.warn("no open mission", describe("DGPS fix", msg.source, msg.utime, msg.seq));
+        reject(Kind::Dgps, Reason::NoMission, describe(Kind::Dgps, msg.source, msg.utime, msg.seq));
         return;
     }
-    if (!ordered(mission->dgps, msg.utime, msg.seq, "DGPS fix", msg.source, mission->id, 1)) {
-        return;
-    }
-    mission->last_activity = now;
-    writer_.add(to_row(msg, mission->id));
+    take(Kind::Dgps, *mission, mission->dgps, to_row(msg, mission->id), received);
 }
 
 void Ingest::close(const std::string &source, storage::MissionState state, std::optional<int64_t> utime) {
+    if (OpenMission *mission = book_.find(source)) {
+        finish(*mission); // the samples it still holds are decided before the close
+    }
     flush(); // the job must see every sample received before the close
     const auto job = book_.close(source, state, utime);
     if (state == storage::MissionState::Aborted) {
@@ -109,10 +184,12 @@ void Ingest::close(const std::string &source, storage::MissionState state, std::
     }
 }
 
-void Ingest::on_mission(const geotraj::mission_t &msg, SteadyTime now) {
+void Ingest::on_mission(const geotraj::mission_t &msg, SteadyTime received) {
     storage::Settings settings;
-    for (int i = 0; i < msg.num_settings; ++i) {
-        settings[msg.setting_keys[static_cast<size_t>(i)]] = msg.setting_values[static_cast<size_t>(i)];
+    const auto n = std::min(
+        {static_cast<size_t>(std::max(msg.num_settings, 0)), msg.setting_keys.size(), msg.setting_values.size()});
+    for (size_t i = 0; i < n; ++i) {
+        settings[msg.setting_keys[i]] = msg.setting_values[i];
     }
     OpenMission *current = book_.find(msg.source);
     switch (msg.action) {
@@ -131,7 +208,7 @@ void Ingest::on_mission(const geotraj::mission_t &msg, SteadyTime now) {
             close(msg.source, storage::MissionState::Closed, std::nullopt);
         }
         flush();
-        book_.open(msg.mission, msg.source, msg.utime, settings, now);
+        book_.open(msg.mission, msg.source, msg.utime, settings, received);
         ++counters_.missions_opened;
         return;
     case geotraj::mission_t::CLOSE:
@@ -167,7 +244,10 @@ void Ingest::flush() {
         const storage::WriteCounts counts = writer_.flush();
         counters_.imu_stored += counts.imu_inserted;
         counters_.dgps_stored += counts.dgps_inserted;
-        counters_.rejected_duplicate += counts.imu_ignored + counts.dgps_ignored;
+        // A row whose time is already stored (the series check lets none through but after
+        // a restart, where it compares with storage itself): counted as a duplicate.
+        counters_.reject(Kind::Imu, Reason::Duplicate, counts.imu_ignored);
+        counters_.reject(Kind::Dgps, Reason::Duplicate, counts.dgps_ignored);
     } catch (const storage::Error &e) {
         spdlog::error("commit of {} samples failed (kept for the next attempt): {}", writer_.buffered(), e.what());
         last_flush_ = std::chrono::steady_clock::now();
@@ -175,6 +255,17 @@ void Ingest::flush() {
     }
     store_missing_counts();
     last_flush_ = std::chrono::steady_clock::now();
+}
+
+void Ingest::stop() {
+    for (OpenMission *mission : book_.open_missions()) {
+        try {
+            finish(*mission);
+        } catch (const std::exception &e) {
+            spdlog::error("deciding the held samples of mission '{}' failed: {}", mission->name, e.what());
+        }
+    }
+    flush();
 }
 
 // After the samples that followed the gaps are committed (its own short transaction: a crash

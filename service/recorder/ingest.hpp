@@ -1,6 +1,7 @@
 // The writer thread's work: validates each decoded message, routes samples to their
-// source's open mission, batches them into the database (SampleWriter), acts on mission_t
-// and closes idle missions. Counts every rejection by reason.
+// source's open mission, checks each series' time and sequence (SeriesCheck), batches the
+// samples into the database (SampleWriter), acts on mission_t and closes idle missions.
+// Counts every rejection by kind and reason.
 #pragma once
 
 #include "service/recorder/inbound_message.hpp"
@@ -8,10 +9,13 @@
 #include "service/recorder/rate_limited_log.hpp"
 #include "service/recorder/recorder_config.hpp"
 #include "service/recorder/recorder_stats.hpp"
+#include "service/recorder/series_check.hpp"
+#include "storage/sample_reader.hpp"
 #include "storage/sample_writer.hpp"
 
 #include <array>
 #include <map>
+#include <string>
 #include <vector>
 
 namespace geotraj::storage {
@@ -27,7 +31,7 @@ public:
     size_t resume(SteadyTime now) { return book_.resume(now); }
 
     // Never throws: a message that cannot be handled is logged and dropped.
-    void process(const InboundMessage &message, SteadyTime now);
+    void process(const InboundMessage &message);
 
     // Commits when the flush interval has passed; closes missions idle for auto_close_after.
     void tick(SteadyTime now);
@@ -35,22 +39,31 @@ public:
     // Commits everything buffered (a failed commit is logged; the rows stay buffered).
     void flush();
 
+    // The end of this run: the samples the series hold are decided (SeriesCheck::finish) and
+    // everything is committed; the missions stay recording for the next run.
+    void stop();
+
     std::vector<OpenMissionInfo> open_missions() const { return book_.list(); }
 
 private:
-    void on_imu(const geotraj::imu_t &msg, SteadyTime now);
-    void on_dgps(const geotraj::dgps_t &msg, SteadyTime now);
-    void on_mission(const geotraj::mission_t &msg, SteadyTime now);
+    void on_imu(const geotraj::imu_t &msg, SteadyTime received);
+    void on_dgps(const geotraj::dgps_t &msg, SteadyTime received);
+    void on_mission(const geotraj::mission_t &msg, SteadyTime received);
     void close(const std::string &source, storage::MissionState state, std::optional<int64_t> utime);
-    // Checks time order and sequence; a gap adds to the mission's pending missing count of
-    // the series (0 IMU, 1 DGPS).
-    bool ordered(SeriesCheck &series, int64_t utime, int64_t seq, const char *kind, const std::string &source,
-                 int64_t mission_id, size_t series_index);
+    // The series check of one sample and what follows from it.
+    template <class Row>
+    void take(Kind kind, OpenMission &mission, SeriesCheck<Row> &series, const Row &row, SteadyTime received);
+    template <class Row> void apply(Kind kind, OpenMission &mission, const SeriesOutcome<Row> &outcome);
+    // A sample earlier than its series' reference, against what is stored at its time.
+    template <class Row> Reason earlier(const Row &row);
+    void finish(OpenMission &mission);
+    void reject(Kind kind, Reason reason, const std::string &detail);
     void store_missing_counts();
 
     const RecorderConfig &config_;
     RecorderCounters &counters_;
     storage::SampleWriter writer_;
+    storage::SampleReader reader_;
     MissionBook book_;
     RateLimitedLog log_;
     SteadyTime last_flush_{};

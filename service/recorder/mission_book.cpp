@@ -7,6 +7,11 @@
 
 namespace geotraj::recorder {
 
+namespace {
+// Stored samples a resumed series starts from: enough steps for the nominal interval.
+constexpr size_t kResumeTail = IntervalEstimate::kSteps + 2;
+} // namespace
+
 MissionBook::MissionBook(storage::Database &db) : db_(db), missions_(db), jobs_(db) {}
 
 size_t MissionBook::resume(SteadyTime now) {
@@ -18,12 +23,10 @@ size_t MissionBook::resume(SteadyTime now) {
         m.name = row.name;
         m.source = row.source;
         m.last_activity = now;
-        if (auto last = reader.last_imu(row.id)) {
-            m.imu.prime(last->utime, last->seq);
-        }
-        if (auto last = reader.last_dgps(row.id)) {
-            m.dgps.prime(last->utime, last->seq);
-        }
+        m.imu.anchor(row.opened_utime, now);
+        m.dgps.anchor(row.opened_utime, now);
+        m.imu.resume(reader.last_imu(row.id, kResumeTail), now);
+        m.dgps.resume(reader.last_dgps(row.id, kResumeTail), now);
         spdlog::info("resuming mission '{}' of source '{}' (id {})", m.name, m.source, m.id);
         by_source_[row.source] = std::move(m);
         ++n;
@@ -44,6 +47,8 @@ OpenMission &MissionBook::open(const std::string &name, const std::string &sourc
     m.name = row.name;
     m.source = row.source;
     m.last_activity = now;
+    m.imu.anchor(utime, now);
+    m.dgps.anchor(utime, now);
     spdlog::info("mission '{}' of source '{}' opened (id {})", m.name, m.source, m.id);
     return by_source_[source] = std::move(m);
 }
@@ -84,6 +89,14 @@ std::vector<OpenMissionInfo> MissionBook::list() const {
     std::vector<OpenMissionInfo> out;
     for (const auto &[source, m] : by_source_) {
         out.push_back({m.name, source});
+    }
+    return out;
+}
+
+std::vector<OpenMission *> MissionBook::open_missions() {
+    std::vector<OpenMission *> out;
+    for (auto &entry : by_source_) {
+        out.push_back(&entry.second);
     }
     return out;
 }

@@ -3,11 +3,13 @@
 // last received something. Opening and closing go through MissionRepo; a close queues a job.
 #pragma once
 
+#include "service/recorder/inbound_message.hpp"
 #include "service/recorder/recorder_stats.hpp"
 #include "service/recorder/series_check.hpp"
 #include "storage/job_queue.hpp"
 #include "storage/mission.hpp"
 #include "storage/mission_repo.hpp"
+#include "storage/samples.hpp"
 #include "storage/settings.hpp"
 
 #include <chrono>
@@ -23,15 +25,13 @@ class Database;
 
 namespace geotraj::recorder {
 
-using SteadyTime = std::chrono::steady_clock::time_point;
-
 struct OpenMission {
     int64_t id = 0;
     std::string name;
     std::string source;
     SteadyTime last_activity{};
-    SeriesCheck imu;
-    SeriesCheck dgps;
+    SeriesCheck<storage::ImuRow> imu;
+    SeriesCheck<storage::DgpsRow> dgps;
 };
 
 class MissionBook {
@@ -39,12 +39,13 @@ public:
     explicit MissionBook(storage::Database &db);
 
     // Takes over the missions left recording in the database, their series continuing after
-    // the last stored sample. Returns how many.
+    // the last stored samples (SeriesCheck::resume). Returns how many.
     size_t resume(SteadyTime now);
 
     OpenMission *find(const std::string &source);
 
-    // Creates the mission (throws storage::Error when the name exists or the source records).
+    // Creates the mission (throws storage::Error when the name exists or the source records);
+    // `utime` (the OPEN's) is the reference of its first samples.
     OpenMission &open(const std::string &name, const std::string &source, int64_t utime,
                       const storage::Settings &settings, SteadyTime now);
 
@@ -57,6 +58,7 @@ public:
     std::vector<std::string> idle_sources(SteadyTime now, std::chrono::milliseconds idle) const;
 
     std::vector<OpenMissionInfo> list() const;
+    std::vector<OpenMission *> open_missions();
 
     storage::MissionRepo &repo() { return missions_; }
     storage::JobQueue &jobs() { return jobs_; }

@@ -17,9 +17,12 @@ std::string out_of(const char *name, double value, double lo, double hi) {
     return {};
 }
 
-std::string common(int64_t utime, const std::string &source) {
+std::string common(int64_t utime, int64_t seq, const std::string &source) {
     if (utime <= 0) {
         return "utime " + std::to_string(utime) + " is not positive";
+    }
+    if (seq < 0) {
+        return "seq " + std::to_string(seq) + " is negative";
     }
     if (source.empty()) {
         return "empty source";
@@ -30,7 +33,7 @@ std::string common(int64_t utime, const std::string &source) {
 } // namespace
 
 std::string implausible(const geotraj::imu_t &msg) {
-    if (auto why = common(msg.utime, msg.source); !why.empty()) {
+    if (auto why = common(msg.utime, msg.seq, msg.source); !why.empty()) {
         return why;
     }
     if (auto why = out_of("dt", msg.dt, 0.0, 1.0); !why.empty() || msg.dt <= 0.0) {
@@ -52,7 +55,7 @@ std::string implausible(const geotraj::imu_t &msg) {
 }
 
 std::string implausible(const geotraj::dgps_t &msg) {
-    if (auto why = common(msg.utime, msg.source); !why.empty()) {
+    if (auto why = common(msg.utime, msg.seq, msg.source); !why.empty()) {
         return why;
     }
     if (auto why = out_of("lat_deg", msg.lat_deg, -90.0, 90.0); !why.empty()) {

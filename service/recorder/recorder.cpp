@@ -1,14 +1,16 @@
 #include "service/recorder/recorder.hpp"
 
 #include "service/recorder/ingest.hpp"
+#include "service/recorder/packet_decode.hpp"
 #include "storage/database.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <deque>
+#include <optional>
 #include <stdexcept>
-#include <type_traits>
+#include <variant>
 
 namespace geotraj::recorder {
 
@@ -16,10 +18,15 @@ namespace {
 // Queue room kept for mission control messages beyond queue_capacity: far more than a burst of
 // OPEN/CLOSE/ABORT/REPROCESS from every platform could need while the writer catches up.
 constexpr size_t kControlReserve = 1000;
+
+std::string source_of(const Message &msg) {
+    return std::visit([](const auto &m) { return m.source; }, msg);
+}
+
 } // namespace
 
 Recorder::Recorder(const std::string &lcm_url, const std::filesystem::path &db_path, RecorderConfig config)
-    : config_(std::move(config)), lcm_(lcm_url), queue_(config_.queue_capacity, kControlReserve),
+    : config_(std::move(config)), filter_(config_), lcm_(lcm_url), queue_(config_.queue_capacity, kControlReserve),
       receive_log_(config_.log_interval) {
     if (!lcm_.good()) {
         throw std::runtime_error("cannot open LCM at '" + lcm_url + "'");
@@ -83,35 +90,47 @@ RecorderStats Recorder::stats() const {
     return s;
 }
 
-template <class Message> void Recorder::decode_and_push(const lcm::ReceiveBuffer *rbuf, const std::string &channel) {
-    Message msg;
-    if (msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
-        ++counters_.rejected_undecodable;
-        receive_log_.warn("undecodable packet", std::to_string(rbuf->data_size) + " bytes on " + channel);
+void Recorder::decode_and_push(Kind kind, const lcm::ReceiveBuffer *rbuf, const std::string &channel) {
+    const SteadyTime received = std::chrono::steady_clock::now();
+    std::string why;
+    std::optional<Message> msg = decode_packet(kind, rbuf->data, rbuf->data_size, why);
+    if (!msg) {
+        counters_.reject(kind, Reason::Undecodable);
+        receive_log_.warn(to_string(Reason::Undecodable),
+                          std::to_string(rbuf->data_size) + " bytes on " + channel + ": " + why);
+        return;
+    }
+    // Dropped here, before the queue, so that a flood from an unlisted sender takes no room.
+    const std::optional<Reason> refused = kind == Kind::Mission
+                                              ? filter_.refuse_control(std::get<geotraj::mission_t>(*msg))
+                                              : filter_.refuse_sample(source_of(*msg));
+    if (refused) {
+        counters_.reject(kind, *refused);
+        receive_log_.warn(to_string(*refused), "message of '" + source_of(*msg) + "' on " + channel + " dropped");
         return;
     }
     // mission_t (OPEN, CLOSE, ABORT, REPROCESS) may use the room kept for control: a full
     // queue of samples never drops the message that opens or closes their mission.
-    constexpr bool kControl = std::is_same_v<Message, geotraj::mission_t>;
-    if (!queue_.try_push(InboundMessage(std::move(msg)), kControl)) {
-        ++counters_.rejected_queue_full;
-        receive_log_.warn("queue full", "message on " + channel + " dropped");
+    const bool control = kind == Kind::Mission;
+    if (!queue_.try_push(InboundMessage{std::move(*msg), received}, control)) {
+        counters_.reject(kind, Reason::QueueFull);
+        receive_log_.warn(to_string(Reason::QueueFull), "message on " + channel + " dropped");
     }
 }
 
 void Recorder::on_imu(const lcm::ReceiveBuffer *rbuf, const std::string &channel) {
     ++counters_.imu_received;
-    decode_and_push<geotraj::imu_t>(rbuf, channel);
+    decode_and_push(Kind::Imu, rbuf, channel);
 }
 
 void Recorder::on_dgps(const lcm::ReceiveBuffer *rbuf, const std::string &channel) {
     ++counters_.dgps_received;
-    decode_and_push<geotraj::dgps_t>(rbuf, channel);
+    decode_and_push(Kind::Dgps, rbuf, channel);
 }
 
 void Recorder::on_mission(const lcm::ReceiveBuffer *rbuf, const std::string &channel) {
     ++counters_.mission_received;
-    decode_and_push<geotraj::mission_t>(rbuf, channel);
+    decode_and_push(Kind::Mission, rbuf, channel);
 }
 
 void Recorder::receive_loop() {
@@ -129,7 +148,7 @@ void Recorder::writer_loop() {
         const bool stopping = stop_writing_;
         queue_.pop_all(batch, std::chrono::milliseconds(20));
         for (const InboundMessage &m : batch) {
-            ingest_->process(m, std::chrono::steady_clock::now());
+            ingest_->process(m);
         }
         batch.clear();
         ingest_->tick(std::chrono::steady_clock::now());
@@ -142,7 +161,7 @@ void Recorder::writer_loop() {
             break;
         }
     }
-    ingest_->flush();
+    ingest_->stop();
 }
 
 } // namespace geotraj::recorder

@@ -1,8 +1,9 @@
 // The recorder: subscribes to the IMU, DGPS and mission channels and stores what arrives.
 //
-// Two threads. The LCM thread runs the handle loop and only decodes each packet (raw
-// subscriptions, so an undecodable packet is counted, not lost silently) and pushes it into
-// a bounded queue (a full queue drops and counts). The writer thread, with its own database
+// Two threads. The LCM thread runs the handle loop, decodes each packet (raw subscriptions,
+// so an undecodable packet is counted, not lost silently), drops what an unlisted sender sent
+// (SourceFilter) and pushes the rest with its receive time into a bounded queue (a full queue
+// drops and counts). The writer thread, with its own database
 // connection, drains the queue through Ingest: validation, missions, batched commits.
 #pragma once
 
@@ -11,6 +12,7 @@
 #include "service/recorder/rate_limited_log.hpp"
 #include "service/recorder/recorder_config.hpp"
 #include "service/recorder/recorder_stats.hpp"
+#include "service/recorder/source_filter.hpp"
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -32,7 +34,8 @@ class Ingest;
 
 class Recorder {
 public:
-    // Opens LCM at `lcm_url` and the database; throws std::runtime_error / storage::Error.
+    // Opens LCM at `lcm_url` and the database; throws std::runtime_error / storage::Error, or
+    // std::invalid_argument for a bad list of sources.
     Recorder(const std::string &lcm_url, const std::filesystem::path &db_path, RecorderConfig config);
     ~Recorder();
     Recorder(const Recorder &) = delete;
@@ -49,11 +52,12 @@ private:
     void on_imu(const lcm::ReceiveBuffer *rbuf, const std::string &channel);
     void on_dgps(const lcm::ReceiveBuffer *rbuf, const std::string &channel);
     void on_mission(const lcm::ReceiveBuffer *rbuf, const std::string &channel);
-    template <class Message> void decode_and_push(const lcm::ReceiveBuffer *rbuf, const std::string &channel);
+    void decode_and_push(Kind kind, const lcm::ReceiveBuffer *rbuf, const std::string &channel);
     void receive_loop();
     void writer_loop();
 
     RecorderConfig config_;
+    SourceFilter filter_;
     lcm::LCM lcm_;
     std::unique_ptr<storage::Database> db_;
     std::unique_ptr<Ingest> ingest_;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace geotraj::recorder {
 
@@ -24,6 +25,13 @@ struct RecorderConfig {
     std::chrono::milliseconds auto_close_after{30'000};
     // Per rejection reason, at most one log line per this interval (the rest are summed up).
     std::chrono::milliseconds log_interval{1'000};
+
+    // Who may speak (service/recorder/source_filter.hpp); empty: every name.
+    // The platforms whose samples (imu_t, dgps_t source) and missions are recorded.
+    std::vector<std::string> sources;
+    // The names that may send mission_t (its source: the platform for OPEN, CLOSE and ABORT, the
+    // requester for REPROCESS).
+    std::vector<std::string> control_sources;
 };
 
 } // namespace geotraj::recorder

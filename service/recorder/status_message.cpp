@@ -22,7 +22,12 @@ geotraj::status_t to_status(const RecorderStats &stats, const storage::JobCounts
     s.rejected_out_of_order = stats.rejected_out_of_order;
     s.rejected_no_mission = stats.rejected_no_mission;
     s.rejected_queue_full = stats.rejected_queue_full;
+    s.rejected_conflicting = stats.rejected_conflicting;
+    s.rejected_implausible_time = stats.rejected_implausible_time;
+    s.rejected_source_not_allowed = stats.rejected_source_not_allowed;
+    s.rejected_control_not_allowed = stats.rejected_control_not_allowed;
     s.missing_by_seq = stats.missing_by_seq;
+    s.imu_time_gaps = stats.imu_time_gaps;
     s.queue_depth = static_cast<int32_t>(stats.queue_depth);
     s.jobs_queued = static_cast<int32_t>(jobs.queued);
     s.jobs_running = static_cast<int32_t>(jobs.running);

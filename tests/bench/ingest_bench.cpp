@@ -128,8 +128,9 @@ StepResult ingest_step(const std::filesystem::path &dir, int rate, double second
     r.stored = s.imu_stored;
     r.missing_by_seq = s.missing_by_seq;
     r.queue_full = s.rejected_queue_full;
-    r.rejected = s.rejected_invalid + s.rejected_duplicate + s.rejected_out_of_order + s.rejected_undecodable +
-                 s.rejected_no_mission;
+    r.rejected = s.rejected_invalid + s.rejected_duplicate + s.rejected_conflicting + s.rejected_out_of_order +
+                 s.rejected_implausible_time + s.rejected_undecodable + s.rejected_no_mission +
+                 s.rejected_source_not_allowed + s.rejected_control_not_allowed;
     return r;
 }
 

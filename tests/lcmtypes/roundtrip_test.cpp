@@ -210,7 +210,12 @@ TEST(LcmTypes, StatusRoundTrip) {
     m.rejected_out_of_order = 4;
     m.rejected_no_mission = 5;
     m.rejected_queue_full = 6;
+    m.rejected_conflicting = 11;
+    m.rejected_implausible_time = 12;
+    m.rejected_source_not_allowed = 13;
+    m.rejected_control_not_allowed = 14;
     m.missing_by_seq = 7;
+    m.imu_time_gaps = 15;
     m.queue_depth = 8;
     m.jobs_queued = 1;
     m.jobs_running = 1;
@@ -227,7 +232,12 @@ TEST(LcmTypes, StatusRoundTrip) {
     EXPECT_EQ(d.rejected_out_of_order, 4);
     EXPECT_EQ(d.rejected_no_mission, 5);
     EXPECT_EQ(d.rejected_queue_full, 6);
+    EXPECT_EQ(d.rejected_conflicting, 11);
+    EXPECT_EQ(d.rejected_implausible_time, 12);
+    EXPECT_EQ(d.rejected_source_not_allowed, 13);
+    EXPECT_EQ(d.rejected_control_not_allowed, 14);
     EXPECT_EQ(d.missing_by_seq, 7);
+    EXPECT_EQ(d.imu_time_gaps, 15);
     EXPECT_EQ(d.queue_depth, 8);
     EXPECT_EQ(d.jobs_done, 10);
     EXPECT_EQ(d.jobs_failed, 2);

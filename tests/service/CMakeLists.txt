@@ -3,6 +3,15 @@
 geotraj_test(service_recorder_checks_test recorder_checks_test.cpp)
 target_link_libraries(service_recorder_checks_test PRIVATE geotraj_recorder)
 
+geotraj_test(service_series_check_test series_check_test.cpp)
+target_link_libraries(service_series_check_test PRIVATE geotraj_recorder)
+
+geotraj_test(service_ingest_test ingest_test.cpp)
+target_link_libraries(service_ingest_test PRIVATE geotraj_recorder)
+
+geotraj_test(service_packet_fuzz_test packet_fuzz_test.cpp)
+target_link_libraries(service_packet_fuzz_test PRIVATE geotraj_recorder)
+
 geotraj_netns_test(service_recorder_lcm_test recorder_lcm_test.cpp)
 target_link_libraries(service_recorder_lcm_test PRIVATE geotraj_recorder)
 
@@ -40,6 +49,8 @@ geotraj_netns_case(service_replay_ten_minutes service_replay_test
                    Replay.TenMinuteFlightAtTwentyTimesSpeedIsStoredProcessedAndPublished)
 geotraj_netns_case(service_replay_two_platforms service_replay_test
                    Replay.TwoPlatformsReplayedAtOnceAreRecordedAndProcessedSeparately)
+geotraj_netns_case(service_replay_glitched_times service_replay_test
+                   Replay.GlitchedTimesAreRejectedAndTheFlightProcessesLikeTheCleanOne)
 geotraj_netns_case(service_replay_reprocess service_replay_test
                    Replay.ReprocessOverLcmWithOtherSettingsAddsASecondSolutionAndKeepsTheFirst)
 geotraj_netns_case(service_replay_kill_nine service_replay_test

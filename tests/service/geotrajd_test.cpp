@@ -57,7 +57,7 @@ TEST_F(Geotrajd, RecordsAMissionWithBadInputMixedInAndStopsCleanlyOnSigterm) {
         pub_.send("GEOTRAJ_IMU", imu_msg("D-GEOT", i)); // before the OPEN: no mission
     }
     pub_.send("GEOTRAJ_MISSION", mission_msg("flight", "D-GEOT", geotraj::mission_t::OPEN));
-    int64_t nan_sent = 0, dup_sent = 0, ooo_sent = 0;
+    int64_t nan_sent = 0, dup_sent = 0, conflicting_sent = 0, ooo_sent = 0;
     for (int64_t i = 0; i < kImu; ++i) {
         pub_.send("GEOTRAJ_IMU", imu_msg("D-GEOT", i));
         if (i % 200 == 0) {
@@ -73,9 +73,16 @@ TEST_F(Geotrajd, RecordsAMissionWithBadInputMixedInAndStopsCleanlyOnSigterm) {
             bad.dtheta[1] = std::numeric_limits<double>::quiet_NaN();
             pub_.send("GEOTRAJ_IMU", bad);
             ++nan_sent;
-            pub_.send("GEOTRAJ_IMU", imu_msg("D-GEOT", i)); // the same sample again
-            ++dup_sent;
-            pub_.send("GEOTRAJ_IMU", imu_msg("D-GEOT", i - 5));
+            pub_.send("GEOTRAJ_IMU", imu_msg("D-GEOT", i));     // the same sample again
+            pub_.send("GEOTRAJ_IMU", imu_msg("D-GEOT", i - 5)); // a stored one again
+            dup_sent += 2;
+            auto other = imu_msg("D-GEOT", i);
+            other.dvel[0] = 0.5; // the same time, other values
+            pub_.send("GEOTRAJ_IMU", other);
+            ++conflicting_sent;
+            auto late = imu_msg("D-GEOT", i - 5);
+            late.utime += kImuPeriodUs / 2; // earlier than the latest, at a time not recorded
+            pub_.send("GEOTRAJ_IMU", late);
             ++ooo_sent;
         }
     }
@@ -87,23 +94,27 @@ TEST_F(Geotrajd, RecordsAMissionWithBadInputMixedInAndStopsCleanlyOnSigterm) {
         },
         10s));
     const geotraj::status_t s = *status_.latest();
-    std::printf("sent %lld IMU + %lld DGPS good, %d garbage per channel, %lld NaN, %lld duplicate, %lld out of "
-                "order, 4 without mission\nstatus: received %lld + %lld, stored %lld + %lld, undecodable %lld, invalid "
-                "%lld, duplicate %lld, out of order %lld, no mission %lld, queue full %lld, jobs queued %d\n",
+    std::printf("sent %lld IMU + %lld DGPS good, %d garbage per channel, %lld NaN, %lld duplicate, %lld "
+                "conflicting, %lld out of order, 4 without mission\nstatus: received %lld + %lld, stored %lld + %lld, "
+                "undecodable %lld, invalid %lld, duplicate %lld, conflicting %lld, out of order %lld, no mission %lld, "
+                "queue full %lld, jobs queued %d\n",
                 static_cast<long long>(kImu), static_cast<long long>(kDgps), kRandom, static_cast<long long>(nan_sent),
-                static_cast<long long>(dup_sent), static_cast<long long>(ooo_sent),
-                static_cast<long long>(s.imu_received), static_cast<long long>(s.dgps_received),
-                static_cast<long long>(s.imu_stored), static_cast<long long>(s.dgps_stored),
-                static_cast<long long>(s.rejected_undecodable), static_cast<long long>(s.rejected_invalid),
-                static_cast<long long>(s.rejected_duplicate), static_cast<long long>(s.rejected_out_of_order),
+                static_cast<long long>(dup_sent), static_cast<long long>(conflicting_sent),
+                static_cast<long long>(ooo_sent), static_cast<long long>(s.imu_received),
+                static_cast<long long>(s.dgps_received), static_cast<long long>(s.imu_stored),
+                static_cast<long long>(s.dgps_stored), static_cast<long long>(s.rejected_undecodable),
+                static_cast<long long>(s.rejected_invalid), static_cast<long long>(s.rejected_duplicate),
+                static_cast<long long>(s.rejected_conflicting), static_cast<long long>(s.rejected_out_of_order),
                 static_cast<long long>(s.rejected_no_mission), static_cast<long long>(s.rejected_queue_full),
                 s.jobs_queued);
-    EXPECT_EQ(s.imu_received, 4 + kImu + kRandom + nan_sent + dup_sent + ooo_sent);
+    EXPECT_EQ(s.imu_received, 4 + kImu + kRandom + nan_sent + dup_sent + conflicting_sent + ooo_sent);
     EXPECT_EQ(s.dgps_received, kDgps + kRandom);
     EXPECT_EQ(s.rejected_undecodable, 3 * kRandom);
     EXPECT_EQ(s.rejected_invalid, nan_sent);
     EXPECT_EQ(s.rejected_duplicate, dup_sent);
+    EXPECT_EQ(s.rejected_conflicting, conflicting_sent);
     EXPECT_EQ(s.rejected_out_of_order, ooo_sent);
+    EXPECT_EQ(s.rejected_implausible_time, 0);
     EXPECT_EQ(s.rejected_no_mission, 4);
     EXPECT_EQ(s.rejected_queue_full, 0);
     EXPECT_EQ(s.missing_by_seq, 0);
@@ -224,14 +235,15 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
                 "%lld sent again, %lld stored, %lld rejected as already recorded; %zu rows in the mission\n",
                 static_cast<long long>(kill_after.count()), seed, static_cast<long long>(sent_before_kill),
                 committed.size(), static_cast<long long>(kImu), static_cast<long long>(s.imu_stored),
-                static_cast<long long>(s.rejected_duplicate + s.rejected_out_of_order), rows.size());
+                static_cast<long long>(s.rejected_duplicate), rows.size());
     EXPECT_EQ(rows.size(), static_cast<size_t>(kImu));
     EXPECT_EQ(stored.size(), rows.size()); // no duplicates
     for (int64_t t : committed) {
         EXPECT_TRUE(stored.count(t)) << "committed sample at " << t << " lost";
     }
     EXPECT_EQ(s.imu_stored + static_cast<int64_t>(committed.size()), kImu);
-    EXPECT_EQ(s.rejected_duplicate + s.rejected_out_of_order, static_cast<int64_t>(committed.size()));
+    EXPECT_EQ(s.rejected_duplicate, static_cast<int64_t>(committed.size())) << "each one sent again is stored";
+    EXPECT_EQ(s.rejected_out_of_order + s.rejected_conflicting, 0);
     // Both jobs ran after the restart and failed with a reason (neither mission has DGPS);
     // the one left running was claimed a second time.
     storage::JobQueue jobs(db);
@@ -325,6 +337,9 @@ TEST_F(Geotrajd, RefusesABadConfigWithAReadableReason) {
         {"engine:\n  arc_length_s: banana\n", "arc_length_s"},
         {"colour: blue\n", "unknown section 'colour'"},
         {"log:\n  level: loud\n", "unknown log level 'loud'"},
+        {"recorder:\n  sources: D-GEOT\n", "'recorder.sources' must be a list of names"},
+        {"recorder:\n  sources: [D-GEOT, D-GEOA, D-GEOT]\n", "'recorder.sources' lists 'D-GEOT' twice"},
+        {"recorder:\n  control_sources: [ops, \"\"]\n", "'recorder.control_sources' holds an empty name"},
     };
     for (const auto &[yaml, expected] : cases) {
         std::ofstream(config_path_) << yaml;

@@ -1,8 +1,11 @@
-// The recorder's per-sample checks without LCM: plausibility and time/sequence order.
+// The recorder's per-message checks without LCM: the queue, plausibility, who may speak,
+// packets that are not well-formed encodings, and the conversion to rows.
+#include "packet_mutator.hpp"
 #include "service/recorder/bounded_queue.hpp"
+#include "service/recorder/packet_decode.hpp"
 #include "service/recorder/plausibility.hpp"
 #include "service/recorder/sample_conversion.hpp"
-#include "service/recorder/series_check.hpp"
+#include "service/recorder/source_filter.hpp"
 #include "service_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +19,7 @@ namespace {
 
 using service_test::dgps_msg;
 using service_test::imu_msg;
+using service_test::mission_msg;
 
 // The queue between the LCM thread and the writer: samples fail at its capacity, control
 // messages use the room kept for them, and everything comes out in the order it went in.
@@ -58,6 +62,9 @@ TEST(Plausibility, ImuRejections) {
     m = imu_msg("A", 1);
     m.utime = 0;
     EXPECT_NE(implausible(m), "");
+    m = imu_msg("A", 1);
+    m.seq = -3;
+    EXPECT_EQ(implausible(m), "seq -3 is negative");
 }
 
 TEST(Plausibility, DgpsRejections) {
@@ -83,21 +90,81 @@ TEST(Plausibility, DgpsRejections) {
     EXPECT_NE(implausible(m).find("num_sats"), std::string::npos);
 }
 
-TEST(SeriesCheck, DuplicatesOutOfOrderAndGaps) {
-    SeriesCheck s;
-    int64_t missing = -1;
-    EXPECT_EQ(s.check(100, 5, missing), Order::Accept);
-    EXPECT_EQ(missing, 0);
-    EXPECT_EQ(s.check(100, 6, missing), Order::Duplicate);
-    EXPECT_EQ(s.check(99, 6, missing), Order::OutOfOrder);
-    EXPECT_EQ(s.check(110, 9, missing), Order::Accept);
-    EXPECT_EQ(missing, 3); // 6, 7 and 8 never arrived
-    EXPECT_EQ(s.check(120, 10, missing), Order::Accept);
-    EXPECT_EQ(missing, 0);
-    s.prime(1000, 50);
-    EXPECT_EQ(s.check(1000, 51, missing), Order::Duplicate);
-    s.reset();
-    EXPECT_EQ(s.check(1, 0, missing), Order::Accept);
+TEST(SourceFilter, EmptyListsAllowEveryName) {
+    const SourceFilter all{RecorderConfig{}};
+    EXPECT_FALSE(all.refuse_sample("anyone"));
+    EXPECT_FALSE(all.refuse_control(mission_msg("m", "anyone", geotraj::mission_t::OPEN)));
+}
+
+TEST(SourceFilter, SamplesAndControlKeepToTheirLists) {
+    RecorderConfig config;
+    config.sources = {"D-GEOT", "D-GEOA"};
+    config.control_sources = {"D-GEOT", "ops"};
+    const SourceFilter f(config);
+    EXPECT_FALSE(f.refuse_sample("D-GEOT"));
+    EXPECT_FALSE(f.refuse_sample("D-GEOA"));
+    EXPECT_EQ(f.refuse_sample("SIM"), Reason::SourceNotAllowed);
+    EXPECT_FALSE(f.refuse_control(mission_msg("m", "D-GEOT", geotraj::mission_t::OPEN)));
+    EXPECT_FALSE(f.refuse_control(mission_msg("m", "D-GEOT", geotraj::mission_t::CLOSE)));
+    EXPECT_EQ(f.refuse_control(mission_msg("m", "D-GEOA", geotraj::mission_t::OPEN)), Reason::ControlNotAllowed);
+    // "ops" may reprocess (the requester), but not open a mission of a platform "ops".
+    EXPECT_FALSE(f.refuse_control(mission_msg("m", "ops", geotraj::mission_t::REPROCESS)));
+    EXPECT_EQ(f.refuse_control(mission_msg("m", "ops", geotraj::mission_t::OPEN)), Reason::SourceNotAllowed);
+    EXPECT_EQ(f.refuse_control(mission_msg("m", "mallory", geotraj::mission_t::REPROCESS)), Reason::ControlNotAllowed);
+    config.control_sources = {"ops", ""};
+    EXPECT_THROW(SourceFilter{config}, std::invalid_argument);
+}
+
+// Each message type decodes from its encoding, and the packets lcm-gen's decoder would throw on
+// or allocate for are refused with a sentence naming the field.
+TEST(PacketDecode, ValidEncodingsDecodeAndBrokenOnesSayWhy) {
+    std::string why;
+    const auto imu = service_test::encoding(imu_msg("D-GEOT", 7));
+    const auto decoded = decode_packet(Kind::Imu, imu.bytes.data(), imu.bytes.size(), why);
+    ASSERT_TRUE(decoded) << why;
+    EXPECT_EQ(std::get<geotraj::imu_t>(*decoded).seq, 7);
+    EXPECT_FALSE(decode_packet(Kind::Dgps, imu.bytes.data(), imu.bytes.size(), why));
+    EXPECT_EQ(why, "the fingerprint is not the one of geotraj.dgps_t");
+
+    auto bytes = imu.bytes;
+    std::fill(bytes.begin() + 24, bytes.begin() + 28, 0); // source length 0 (std::length_error in lcm-gen's decoder)
+    EXPECT_FALSE(decode_packet(Kind::Imu, bytes.data(), bytes.size(), why));
+    EXPECT_EQ(why,
+              "string 'source' has length 0 at byte 24 (" + std::to_string(imu.bytes.size() - 28) + " bytes left)");
+    bytes = imu.bytes;
+    bytes.push_back(0);
+    EXPECT_FALSE(decode_packet(Kind::Imu, bytes.data(), bytes.size(), why));
+    EXPECT_EQ(why, "1 byte after the end of the message");
+    bytes = imu.bytes;
+    bytes.resize(40);
+    EXPECT_FALSE(decode_packet(Kind::Imu, bytes.data(), bytes.size(), why));
+    EXPECT_NE(why.find("ends inside 'dtheta'"), std::string::npos) << why;
+
+    auto open = mission_msg("m1", "D-GEOT", geotraj::mission_t::OPEN);
+    open.num_settings = 1;
+    open.setting_keys = {"lever_arm_m"};
+    open.setting_values = {"0.1,0,-1"};
+    const auto mission = service_test::encoding(open);
+    ASSERT_TRUE(decode_packet(Kind::Mission, mission.bytes.data(), mission.bytes.size(), why)) << why;
+    bytes = mission.bytes;
+    const size_t count_at = mission.counts[0];
+    for (size_t i = 0; i < 4; ++i) { // num_settings = 2^31 - 1: lcm-gen's decoder resizes to it first
+        bytes[count_at + i] = i == 0 ? 0x7f : 0xff;
+    }
+    EXPECT_FALSE(decode_packet(Kind::Mission, bytes.data(), bytes.size(), why));
+    EXPECT_NE(why.find("num_settings = 2147483647"), std::string::npos) << why;
+    bytes = mission.bytes;
+    bytes[count_at + 3] = 2; // two settings announced, one encoded
+    EXPECT_FALSE(decode_packet(Kind::Mission, bytes.data(), bytes.size(), why));
+    EXPECT_NE(why.find("ends inside 'setting_values'"), std::string::npos) << why;
+
+    auto fix = service_test::encoding(dgps_msg("D-GEOT", 3));
+    ASSERT_TRUE(decode_packet(Kind::Dgps, fix.bytes.data(), fix.bytes.size(), why)) << why;
+    const size_t has_velocity_at = 24 + 4 + 7 + 6 * 8;
+    ASSERT_EQ(fix.bytes[has_velocity_at], 1);
+    fix.bytes[has_velocity_at] = 7;
+    EXPECT_FALSE(decode_packet(Kind::Dgps, fix.bytes.data(), fix.bytes.size(), why));
+    EXPECT_EQ(why, "boolean 'has_velocity' is 7 at byte " + std::to_string(has_velocity_at));
 }
 
 TEST(SampleConversion, DegreesBecomeRadians) {

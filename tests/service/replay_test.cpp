@@ -3,8 +3,8 @@
 // and DGPS message of the log is stored, the mission closes by the log's CLOSE, the job
 // runs, a subscriber receives every trajectory chunk and the solution, and the stored
 // trajectory meets the engine's S2-class accuracy against the simulator's truth. Two
-// platforms replayed at once, a reprocess request over LCM with other settings, and kill -9
-// during a replay followed by a restart and the replay again.
+// platforms replayed at once, a reprocess request over LCM with other settings, a log with
+// glitched times, and kill -9 during a replay followed by a restart and the replay again.
 //
 // Each test is its own ctest entry (tests/service/CMakeLists.txt, --gtest_filter).
 #include "daemon_process.hpp"
@@ -70,10 +70,14 @@ protected:
     }
 
     // Everything the user cares about of one replayed, processed flight: its samples are all
-    // stored, the one solution is ok and accurate, every chunk arrived and equals the stored
+    // stored (but `rejected_imu` IMU and `rejected_dgps` DGPS messages the recorder had to
+    // reject), the one solution is ok and accurate, every chunk arrived and equals the stored
     // trajectory. Returns the solution's accuracy.
     client::TruthComparison check_processed(const SimulatedFlight &f, const geotraj::solution_t &solution,
-                                            const std::vector<geotraj::trajectory_t> &all_chunks) {
+                                            const std::vector<geotraj::trajectory_t> &all_chunks,
+                                            int64_t rejected_imu = 0, int64_t rejected_dgps = 0) {
+        const int64_t imu = f.counts.imu - rejected_imu;
+        const int64_t dgps = f.counts.dgps - rejected_dgps;
         storage::Database db(db_path_, storage::OpenMode::ReadOnly);
         const auto m = storage::MissionRepo(db).find_by_name(f.mission);
         EXPECT_TRUE(m) << f.mission;
@@ -83,15 +87,15 @@ protected:
         EXPECT_EQ(m->source, f.source);
         EXPECT_EQ(m->state, storage::MissionState::Processed);
         storage::SampleReader reader(db);
-        EXPECT_EQ(reader.count_imu(m->id), f.counts.imu) << f.mission;
-        EXPECT_EQ(reader.count_dgps(m->id), f.counts.dgps) << f.mission;
+        EXPECT_EQ(reader.count_imu(m->id), imu) << f.mission;
+        EXPECT_EQ(reader.count_dgps(m->id), dgps) << f.mission;
         EXPECT_EQ(f.counts.mission, 2); // OPEN and CLOSE
 
         EXPECT_EQ(solution.mission, f.mission);
         EXPECT_EQ(solution.status, geotraj::solution_t::STATUS_OK) << solution.message;
-        EXPECT_EQ(solution.imu_samples, f.counts.imu);
-        EXPECT_EQ(solution.imu_missing, 0);
-        EXPECT_EQ(solution.dgps_epochs, f.counts.dgps);
+        EXPECT_EQ(solution.imu_samples, imu);
+        EXPECT_EQ(solution.imu_missing, rejected_imu); // bridged
+        EXPECT_EQ(solution.dgps_epochs, dgps);
         EXPECT_TRUE(solution.converged);
         const auto row = storage::SolutionRepo(db).find(solution.solution_id);
         EXPECT_TRUE(row);
@@ -101,7 +105,8 @@ protected:
         EXPECT_EQ(row->mission_id, m->id);
         EXPECT_EQ(row->status, storage::SolutionStatus::Ok);
         EXPECT_EQ(row->trajectory_epochs, solution.trajectory_epochs);
-        EXPECT_EQ(row->trajectory_epochs, f.counts.imu + 1); // the start and one epoch per IMU sample
+        // The start and one epoch per IMU epoch (a bridged, missing sample's too).
+        EXPECT_EQ(row->trajectory_epochs, f.counts.imu + 1);
         for (size_t i = 0; i < 3; ++i) { // the mission's own lever arm (its OPEN's setting) was used
             EXPECT_NEAR(row->lever_arm_m[i], f.lever_arm_m[i], 1e-9) << f.mission;
         }
@@ -276,6 +281,46 @@ TEST_F(Replay, ReprocessOverLcmWithOtherSettingsAddsASecondSolutionAndKeepsTheFi
         static_cast<long long>(stored[0].id), static_cast<long long>(stored[1].id), max_std_diff_m);
 }
 
+// Issue 11, item 4: one IMU message and one DGPS fix of a replayed flight carry far-future
+// utimes (a clock glitch: 12.7 days and 36 minutes ahead). Replayed beside the clean log of the
+// same flight, the recorder rejects just those two as implausible time, stores every other
+// sample, and the flight processes to the clean one's accuracy against the truth.
+TEST_F(Replay, GlitchedTimesAreRejectedAndTheFlightProcessesLikeTheCleanOne) {
+    const SimulatedFlight clean = simulate({"clean", "D-GEOC", 61, 300.0, 3});
+    const SimulatedFlight glitched = with_glitched_times(simulate({"glitched", "D-GEOG", 61, 300.0, 3}), dir_.path(),
+                                                         30'000, int64_t{1} << 40, 150, int64_t{1} << 31);
+    auto daemon = start();
+    Collector<geotraj::trajectory_t> chunks("GEOTRAJ_TRAJECTORY");
+    Collector<geotraj::solution_t> solutions("GEOTRAJ_SOLUTION");
+    const double replay_s = replay({&clean, &glitched}, 20.0);
+    ASSERT_TRUE(wait_until([&] { return solutions.size() == 2; }, 100s)) << solutions.size() << " solution_t";
+    ASSERT_TRUE(status_becomes([&](const geotraj::status_t &s) { return s.jobs_done == 2; }, 5s));
+    const geotraj::status_t status = *status_.latest();
+    EXPECT_EQ(daemon->stop(SIGTERM), 0);
+    std::printf("clean and glitched logs replayed together at -s 20 in %.1f s: stored %lld IMU + %lld DGPS, "
+                "implausible time %lld, missing by seq %lld\n",
+                replay_s, static_cast<long long>(status.imu_stored), static_cast<long long>(status.dgps_stored),
+                static_cast<long long>(status.rejected_implausible_time),
+                static_cast<long long>(status.missing_by_seq));
+    EXPECT_EQ(status.rejected_implausible_time, 2);
+    EXPECT_EQ(status.imu_stored, clean.counts.imu + glitched.counts.imu - 1);
+    EXPECT_EQ(status.dgps_stored, clean.counts.dgps + glitched.counts.dgps - 1);
+    EXPECT_EQ(status.rejected_out_of_order + status.rejected_duplicate + status.rejected_conflicting, 0);
+    EXPECT_EQ(status.missing_by_seq, 2); // the glitched two, by sequence number
+
+    const auto all = solutions.messages();
+    const auto sc = of_mission(all, clean.mission);
+    const auto sg = of_mission(all, glitched.mission);
+    ASSERT_EQ(sc.size(), 1u);
+    ASSERT_EQ(sg.size(), 1u);
+    const client::TruthComparison c = check_processed(clean, sc[0], chunks.messages());
+    const client::TruthComparison g = check_processed(glitched, sg[0], chunks.messages(), 1, 1);
+    std::printf("position rms 3D clean %.4f m, glitched %.4f m; yaw rms clean %.5f deg, glitched %.5f deg\n",
+                c.pos_rms_3d_m, g.pos_rms_3d_m, c.rpy_rms_deg.z(), g.rpy_rms_deg.z());
+    EXPECT_NEAR(g.pos_rms_3d_m, c.pos_rms_3d_m, 0.02 * c.pos_rms_3d_m); // one DGPS fix of 301 fewer
+    EXPECT_NEAR(g.rpy_rms_deg.z(), c.rpy_rms_deg.z(), 0.02 * c.rpy_rms_deg.z());
+}
+
 // kill -9 at a random moment of a replay, restart, replay the whole log again: every sample
 // committed before the kill is still there, none twice, the rest is filled in, and the
 // mission is processed as if nothing had happened.
@@ -318,11 +363,12 @@ TEST_F(Replay, KillNineDuringAReplayThenReplayingAgainCompletesTheMission) {
     std::printf("kill -9 after %lld ms of the replay (seed %u): %zu IMU samples committed before it; after the "
                 "restart %lld stored, %lld rejected as already recorded\n",
                 static_cast<long long>(kill_after.count()), seed, committed.size(),
-                static_cast<long long>(status.imu_stored),
-                static_cast<long long>(status.rejected_duplicate + status.rejected_out_of_order));
+                static_cast<long long>(status.imu_stored), static_cast<long long>(status.rejected_duplicate));
     EXPECT_GT(committed.size(), 0u);
     EXPECT_LT(committed.size(), static_cast<size_t>(flight.counts.imu));
     EXPECT_EQ(status.imu_stored + static_cast<int64_t>(committed.size()), flight.counts.imu);
+    EXPECT_EQ(status.rejected_out_of_order + status.rejected_conflicting + status.rejected_implausible_time, 0)
+        << "what came again was stored already: duplicates";
     {
         storage::Database db(db_path_, storage::OpenMode::ReadOnly);
         std::set<int64_t> stored;

@@ -1,6 +1,7 @@
 // Helpers for the replay tests and the ingest benchmark: a flight simulated by `geotraj
-// simulate` into an LCM log file, the log's message counts, lcm-logplayer as a child process,
-// and the accuracy of a stored solution against the simulator's truth (.nav file).
+// simulate` into an LCM log file, the log's message counts, a copy with glitched times,
+// lcm-logplayer as a child process, and the accuracy of a stored solution against the
+// simulator's truth (.nav file).
 #pragma once
 
 #include "client/formats/truth_nav.hpp"
@@ -9,6 +10,9 @@
 #include "daemon_process.hpp"
 #include "storage/database.hpp"
 #include "storage/solution_repo.hpp"
+
+#include <geotraj/dgps_t.hpp>
+#include <geotraj/imu_t.hpp>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -98,6 +102,47 @@ inline SimulatedFlight simulate_flight(const std::string &geotraj_exe, const std
     }
     f.counts = count_log(f.log_path);
     return f;
+}
+
+// A copy of the flight's log in which the IMU message number `imu_index` and the DGPS fix number
+// `dgps_index` (counted from 0 on their channels) carry their utime plus the given shift (a clock
+// glitch); every message keeps its place and its log time stamp. The copy's counts are the
+// original's.
+inline SimulatedFlight with_glitched_times(const SimulatedFlight &f, const std::filesystem::path &dir,
+                                           int64_t imu_index, int64_t imu_shift_us, int64_t dgps_index,
+                                           int64_t dgps_shift_us) {
+    SimulatedFlight out = f;
+    out.log_path = (dir / (f.mission + "-glitched.lcmlog")).string();
+    lcm::LogFile in(f.log_path, "r");
+    lcm::LogFile copy(out.log_path, "w");
+    if (!in.good() || !copy.good()) {
+        throw std::runtime_error("cannot copy the LCM log " + f.log_path + " to " + out.log_path);
+    }
+    int64_t imu = 0, dgps = 0;
+    for (const lcm::LogEvent *ev = in.readNextEvent(); ev != nullptr; ev = in.readNextEvent()) {
+        lcm::LogEvent event = *ev;
+        std::vector<uint8_t> bytes(static_cast<const uint8_t *>(ev->data),
+                                   static_cast<const uint8_t *>(ev->data) + ev->datalen);
+        const auto shift = [&](auto msg, int64_t add_us) {
+            if (msg.decode(bytes.data(), 0, static_cast<int>(bytes.size())) < 0) {
+                throw std::runtime_error("undecodable message on " + ev->channel + " in " + f.log_path);
+            }
+            msg.utime += add_us;
+            bytes.assign(static_cast<size_t>(msg.getEncodedSize()), 0);
+            msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+        };
+        if (ev->channel == "GEOTRAJ_IMU" && imu++ == imu_index) {
+            shift(geotraj::imu_t{}, imu_shift_us);
+        } else if (ev->channel == "GEOTRAJ_DGPS" && dgps++ == dgps_index) {
+            shift(geotraj::dgps_t{}, dgps_shift_us);
+        }
+        event.data = bytes.data();
+        event.datalen = static_cast<int32_t>(bytes.size());
+        if (copy.writeEvent(&event) != 0) {
+            throw std::runtime_error("cannot write " + out.log_path);
+        }
+    }
+    return out;
 }
 
 // lcm-logplayer replaying a log at `speed` on `url`, as a child process.

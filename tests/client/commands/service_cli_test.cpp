@@ -33,10 +33,14 @@ protected:
         ASSERT_TRUE(outcomes[0].ok);
         first_solution_ = outcomes[0].solution_id;
         storage::MissionRepo(db).create("still-recording", "SIM2", flight_->imu.samples.front().utime);
+        write_config();
+    }
+    // geotrajd's config; `recorder` adds keys of its recorder section (indented, one per line).
+    void write_config(const std::string &recorder = "") {
         std::ofstream(config_path_) << "database: " << db_path_ << "\n"
                                     << "lcm_url: \"" << service_test::kLcmUrl << "\"\n"
                                     << "recorder:\n  auto_close_s: 600\n  heartbeat_s: 0.2\n"
-                                    << "engine:\n  arc_length_s: 60\n  sensor_errors: bias\n";
+                                    << recorder << "engine:\n  arc_length_s: 60\n  sensor_errors: bias\n";
     }
     void TearDown() override {
         if (HasFailure()) {
@@ -123,6 +127,22 @@ TEST_F(ServiceCli, ProcessGivesASecondSolutionWithOtherSettingsAndKeepsTheFirst)
     r = geotraj("process flight-1");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.out.rfind("mission flight-1: job 3 queued", 0), 0U) << r.out;
+}
+
+// The request goes under --as NAME; with recorder.control_sources set, geotrajd takes it only
+// from a listed name and counts the others.
+TEST_F(ServiceCli, ProcessIsTakenOnlyUnderANameGeotrajdLists) {
+    write_config("  control_sources: [ops]\n");
+    auto daemon = start_geotrajd();
+    test::CommandRun r = geotraj("process flight-1 --as mallory --timeout 1");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("geotrajd did not queue the request within 1 s"), std::string::npos) << r.err;
+    r = geotraj("process flight-1 --as ops");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("mission flight-1: job 2 queued", 0), 0U) << r.out;
+    r = geotraj("status --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["rejected"]["control_not_allowed"], 1);
 }
 
 TEST_F(ServiceCli, ProcessRefusesWhatCannotBeProcessed) {
