@@ -50,3 +50,12 @@ engine:
   # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
   # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.
   gnss_time_offset_ms: 0
+  # How the IMU sits in the body, applied to every IMU increment before the adjustment (so the
+  # lever arm, the output attitude and the sensor errors are in the body frame FRD):
+  # imu_axes names the signed sensor axis that is body forward, right, down (each of x, y, z
+  # once, a rotation: determinant +1), e.g. "-y,-x,-z"; imu_mounting_deg gives roll, pitch, yaw
+  # of the body relative to the sensor axes (Groves's Euler_to_CTM: C_s^b, f_b = C_s^b f_s; the
+  # real walk's box is [180, 0, -90], the same as "-y,-x,-z"). Both given: the axis map first,
+  # then the angles from the mapped axes into the body. Defaults: the sensor axes are the body's.
+  imu_axes: "x,y,z"
+  imu_mounting_deg: [0, 0, 0]

@@ -17,6 +17,7 @@ add_executable(geotraj
     cmd_process.cpp
     cmd_status.cpp
     cmd_compare.cpp
+    imu_format_option.cpp
     map_frame_option.cpp
 )
 target_link_libraries(geotraj PRIVATE

@@ -1,7 +1,9 @@
-// `geotraj adjust`: the least-squares GPS/INS integration of KF-GINS text files, with an
-// optional CSV of the trajectory and a comparison against a truth trajectory.
+// `geotraj adjust`: the least-squares GPS/INS integration of KF-GINS text files (or an IMU's
+// rates, an RTKLIB .pos), with an optional CSV of the trajectory and a comparison against a
+// truth trajectory.
 #include "client/cli/adjust_config_file.hpp"
 #include "client/commands/command.hpp"
+#include "client/commands/imu_format_option.hpp"
 #include "client/formats/gnss_file.hpp"
 #include "client/formats/imu_text.hpp"
 #include "client/formats/trajectory_csv.hpp"
@@ -32,6 +34,7 @@ struct AdjustOptions {
     bool json = false;
     bool verbose = false;
     std::string gnss_heights = "header";
+    ImuFormatOptions imu_format;
 };
 
 // What the text readers found: rows, duplicates dropped, gaps, overlapping samples, rollovers.
@@ -43,7 +46,20 @@ nlohmann::ordered_json series_json(const TextSeriesReport &r) {
             {"longest_gap_s", r.longest_gap_s},
             {"total_gap_s", r.total_gap_s},
             {"short_intervals", r.short_intervals},
-            {"week_rollovers", r.week_rollovers}};
+            {"week_rollovers", r.week_rollovers},
+            {"partial_lines", r.partial_lines},
+            {"stale_reads", r.stale_reads},
+            {"sensor_period_s", r.sensor_period_s},
+            {"times_fitted", r.times_fitted},
+            {"time_fit_lines", r.time_fit_lines},
+            {"times_kept_as_read", r.times_kept_as_read},
+            {"time_fit_period_s", r.time_fit_period_s},
+            {"time_fit_rms_s", r.time_fit_rms_s},
+            {"time_fit_max_s", r.time_fit_max_s},
+            {"tick_clock_ppm", r.tick_clock_ppm},
+            {"rates_units",
+             r.rates_units.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.rates_units)},
+            {"samples", r.samples}};
 }
 
 adjust::AdjustConfig make_config(const AdjustOptions &o) {
@@ -59,7 +75,7 @@ int run_adjust(const AdjustOptions &o) {
     const adjust::AdjustConfig config = make_config(o);
     adjust::AdjustInput input;
     TextSeriesReport imu_report;
-    input.imu = read_imu_text(o.imu_path, o.gps_week, &imu_report);
+    input.imu = read_imu_text(o.imu_path, o.gps_week, o.imu_format.format, &imu_report);
     GnssFile gnss = read_gnss_file(o.gnss_path, o.gps_week, parse_gnss_heights(o.gnss_heights));
     input.dgps = std::move(gnss.fixes);
     std::vector<nav::NavState> truth;
@@ -114,7 +130,12 @@ Command add_adjust_command(CLI::App &app) {
     auto o = std::make_shared<AdjustOptions>();
     CLI::App *sub =
         app.add_subcommand("adjust", "Least-squares GPS/INS integration of KF-GINS IMU and GNSS text files");
-    sub->add_option("--imu", o->imu_path, "IMU increments: sow, dtheta x y z (rad), dvel x y z (m/s), FRD")->required();
+    sub->add_option("--imu", o->imu_path,
+                    "IMU file: sow, dtheta x y z (rad), dvel x y z (m/s) in the sensor's axes (body FRD unless the "
+                    "settings imu_axes / imu_mounting_deg say otherwise); other layouts with --imu-format, "
+                    "--imu-columns")
+        ->required();
+    add_imu_format_options(*sub, o->imu_format, o->imu_path);
     sub->add_option("--gnss", o->gnss_path,
                     "GNSS fixes: RTKLIB .pos (told by its header), or KF-GINS text: sow, lat lon (deg), h (m), std N E "
                     "D (m) [, vel, vel std]")

@@ -1,7 +1,11 @@
 // `geotraj import kfgins`: a flight in the KF-GINS text formats (IMU increments and GNSS
 // positions) as an LCM log file that lcm-logplayer replays into geotrajd: mission OPEN, IMU
-// and DGPS messages in time order, CLOSE; the same messages `geotraj simulate` writes.
+// and DGPS messages in time order, CLOSE; the same messages `geotraj simulate` writes. The IMU
+// file may be rates or a logger's CSV (--imu-format, ...); the samples stay in the sensor's
+// axes, and --set puts engine settings (imu_axes, lever_arm_m, ...) into the mission's OPEN.
+#include "client/cli/adjust_config_file.hpp"
 #include "client/commands/command.hpp"
+#include "client/commands/imu_format_option.hpp"
 #include "client/formats/flight_log.hpp"
 #include "client/formats/gnss_file.hpp"
 #include "client/formats/imu_text.hpp"
@@ -11,6 +15,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace geotraj::client {
 
@@ -24,14 +29,24 @@ struct ImportKfginsOptions {
     std::string source = "KFGINS";
     std::string out_path;
     std::string gnss_heights = "header";
+    ImuFormatOptions imu_format;
+    std::vector<std::string> settings; // key=value, sent with OPEN
 };
 
 using nav::gps_sow_of;
 
 int run_import_kfgins(const ImportKfginsOptions &o) {
-    // Both files are read (and every line checked) before the log is created.
+    // The settings, then both files are read (and every line checked) before the log is created.
+    FlightLogHeader header{o.mission, o.source, {}};
+    adjust::AdjustConfig config;
+    for (const std::string &kv : o.settings) {
+        apply_key_value(config, kv);
+        const std::size_t eq = kv.find('=');
+        header.settings.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    adjust::validate(config);
     TextSeriesReport imu_report;
-    const std::vector<nav::ImuSample> imu = read_imu_text(o.imu_path, o.gps_week, &imu_report);
+    const std::vector<nav::ImuSample> imu = read_imu_text(o.imu_path, o.gps_week, o.imu_format.format, &imu_report);
     const GnssFile gnss = read_gnss_file(o.gnss_path, o.gps_week, parse_gnss_heights(o.gnss_heights));
     const std::vector<nav::DgpsFix> &fixes = gnss.fixes;
     if (series_notable(imu_report)) {
@@ -40,7 +55,6 @@ int run_import_kfgins(const ImportKfginsOptions &o) {
     if (!gnss.description.empty()) {
         std::printf("%s\n", gnss.description.c_str());
     }
-    const FlightLogHeader header{o.mission, o.source, {}};
     const FlightLogCounts log = write_flight_log(o.out_path, header, imu, fixes, "import");
     std::printf("mission %s (source %s): %zu IMU samples, %zu DGPS fixes, %lld log events; GPS week %d, %.3f to "
                 "%.3f s -> %s\n",
@@ -56,7 +70,11 @@ Command add_import_command(CLI::App &app) {
     sub->require_subcommand(1);
     auto o = std::make_shared<ImportKfginsOptions>();
     CLI::App *kf = sub->add_subcommand("kfgins", "KF-GINS IMU and GNSS text files -> LCM log (OPEN, IMU, DGPS, CLOSE)");
-    kf->add_option("--imu", o->imu_path, "KF-GINS IMU file: sow dtheta_xyz (rad) dvel_xyz (m/s), body FRD")->required();
+    kf->add_option("--imu", o->imu_path,
+                   "IMU file: sow dtheta_xyz (rad) dvel_xyz (m/s) in the sensor's axes (KF-GINS); other layouts with "
+                   "--imu-format, --imu-columns")
+        ->required();
+    add_imu_format_options(*kf, o->imu_format, o->imu_path);
     kf->add_option("--gnss", o->gnss_path,
                    "GNSS file: RTKLIB .pos (told by its header), or KF-GINS text: sow lat lon (deg) h (m) std_ned (m) "
                    "[vel, std]")
@@ -70,6 +88,9 @@ Command add_import_command(CLI::App &app) {
     kf->add_option("--mission", o->mission, "Mission name (unique in the database)")->required();
     kf->add_option("--source", o->source, "Platform name (default KFGINS)");
     kf->add_option("--out", o->out_path, "The LCM log file to write")->required();
+    kf->add_option("--set", o->settings,
+                   "An engine setting for the mission, key=value (repeatable; the keys of geotraj adjust --set, e.g. "
+                   "imu_axes=-y,-x,-z), sent with OPEN");
     return {sub, [o] { return run_import_kfgins(*o); }};
 }
 

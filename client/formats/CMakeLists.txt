@@ -1,5 +1,6 @@
-# The files geotraj reads and writes: KF-GINS IMU and GNSS text, RTKLIB .pos, truth .nav, event times,
-# trajectory and events CSV, SBET/smrmsg, GeoJSON/KML, pose JSON, flights as LCM log files.
+# The files geotraj reads and writes: KF-GINS IMU and GNSS text, IMU rates and loggers' CSV, RTKLIB .pos
+# and time tags, truth .nav, event times, trajectory and events CSV, SBET/smrmsg, GeoJSON/KML, pose JSON,
+# flights as LCM log files.
 # May use: client/trajectory, client/cli, storage, service/nav, service/adjust, lcmtypes.
 add_library(geotraj_client_formats
     event_times.cpp
@@ -9,11 +10,15 @@ add_library(geotraj_client_formats
     gnss_file.cpp
     gnss_text.cpp
     html_escape.cpp
+    imu_rates.cpp
     imu_text.cpp
+    imu_text_format.cpp
     lcm_log_writer.cpp
     numeric_text.cpp
+    polled_samples.cpp
     pose_json.cpp
     rtklib_pos.cpp
+    rtklib_tag.cpp
     sbet.cpp
     track_files.cpp
     trajectory_csv.cpp

@@ -47,7 +47,7 @@ std::runtime_error line_error(const std::string &path, int line_no, const std::s
 }
 
 bool follows_in_time(const std::string &path, const TextRow &row, int64_t utime, const TextRow &previous,
-                     int64_t previous_utime) {
+                     int64_t previous_utime, std::size_t time_column) {
     if (utime > previous_utime) {
         return true;
     }
@@ -55,10 +55,10 @@ bool follows_in_time(const std::string &path, const TextRow &row, int64_t utime,
         return false;
     }
     throw line_error(path, row.line_no,
-                     "time " + format_number(row.values[0]) +
+                     "time " + format_number(row.values[time_column]) +
                          (utime == previous_utime
                               ? " repeats line " + std::to_string(previous.line_no) + " with other values"
-                              : " goes back from " + format_number(previous.values[0]) + " on line " +
+                              : " goes back from " + format_number(previous.values[time_column]) + " on line " +
                                     std::to_string(previous.line_no)));
 }
 
@@ -68,7 +68,39 @@ std::string format_number(double v) {
     return ec == std::errc() ? std::string(buf, ptr) : std::to_string(v);
 }
 
-std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vector<int> &column_counts) {
+namespace {
+
+// The numbers of one line (up to a '#'), separated by white space or one comma.
+std::vector<double> parse_fields(std::string_view line, const std::string &path, int line_no) {
+    std::string_view rest = line.substr(0, line.find('#'));
+    std::vector<double> values;
+    std::size_t i = 0;
+    bool after_comma = false; // a field must follow
+    while (true) {
+        while (i < rest.size() && is_space(rest[i])) {
+            ++i;
+        }
+        if (i == rest.size() || rest[i] == ',') {
+            if (after_comma || (i < rest.size() && values.empty())) {
+                throw line_error(path, line_no, "empty field between commas");
+            }
+            if (i == rest.size()) {
+                return values;
+            }
+            ++i;
+            after_comma = true;
+            continue;
+        }
+        const std::size_t start = i;
+        while (i < rest.size() && !is_space(rest[i]) && rest[i] != ',') {
+            ++i;
+        }
+        values.push_back(parse_number(rest.substr(start, i - start), path, line_no));
+        after_comma = false;
+    }
+}
+
+std::ifstream open_text(const std::string &path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
         throw std::runtime_error("cannot open " + path + ": it is a directory");
@@ -77,29 +109,41 @@ std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vecto
     if (!in) {
         throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
     }
-    std::vector<TextRow> rows;
+    return in;
+}
+
+// Every line, with a flag for the last one when the file does not end with a line end.
+template <typename F> void for_each_line(std::ifstream &in, const std::string &path, F &&f) {
     std::string line;
     int line_no = 0;
     while (std::getline(in, line)) {
         ++line_no;
-        std::string_view rest(line);
-        rest = rest.substr(0, rest.find('#'));
-        TextRow row{line_no, {}};
-        std::size_t i = 0;
-        while (i < rest.size()) {
-            while (i < rest.size() && is_space(rest[i])) {
-                ++i;
-            }
-            const std::size_t start = i;
-            while (i < rest.size() && !is_space(rest[i])) {
-                ++i;
-            }
-            if (i > start) {
-                row.values.push_back(parse_number(rest.substr(start, i - start), path, line_no));
-            }
+        f(line, line_no, in.eof());
+    }
+    if (in.bad()) {
+        throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+    }
+}
+
+bool is_blank(const std::string &line) {
+    const std::string_view rest = std::string_view(line).substr(0, line.find('#'));
+    for (const char c : rest) {
+        if (!is_space(c)) {
+            return false;
         }
+    }
+    return true;
+}
+
+} // namespace
+
+std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vector<int> &column_counts) {
+    std::ifstream in = open_text(path);
+    std::vector<TextRow> rows;
+    for_each_line(in, path, [&](const std::string &line, int line_no, bool) {
+        TextRow row{line_no, parse_fields(line, path, line_no)};
         if (row.values.empty()) {
-            continue;
+            return;
         }
         const int found = static_cast<int>(row.values.size());
         if (rows.empty()) {
@@ -121,12 +165,41 @@ std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vecto
                                                            : std::string()));
         }
         rows.push_back(std::move(row));
-    }
-    if (in.bad()) {
-        throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
-    }
+    });
     if (rows.empty()) {
         throw std::runtime_error(path + ": no data");
+    }
+    return rows;
+}
+
+std::vector<TextRow> read_captured_rows(const std::string &path, int column_count, std::size_t *partial_lines) {
+    std::ifstream in = open_text(path);
+    std::vector<TextRow> rows;
+    bool first = true;
+    std::size_t partial = 0;
+    for_each_line(in, path, [&](const std::string &line, int line_no, bool unterminated) {
+        if (is_blank(line)) {
+            return;
+        }
+        if (first || unterminated) { // where the capture started, or stopped
+            first = false;
+            ++partial;
+            return;
+        }
+        TextRow row{line_no, parse_fields(line, path, line_no)};
+        if (static_cast<int>(row.values.size()) != column_count) {
+            throw line_error(path, line_no,
+                             "expected " + std::to_string(column_count) + " numbers, found " +
+                                 std::to_string(row.values.size()));
+        }
+        rows.push_back(std::move(row));
+    });
+    if (rows.empty()) {
+        throw std::runtime_error(path + ": no data (the first line and an unterminated last line of a captured "
+                                        "stream are partial and not read)");
+    }
+    if (partial_lines != nullptr) {
+        *partial_lines = partial;
     }
     return rows;
 }

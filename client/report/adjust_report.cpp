@@ -12,6 +12,7 @@ namespace geotraj::client {
 namespace {
 
 constexpr double kRadpsToDegph = 180.0 / M_PI * 3600.0;
+constexpr double kDeg = M_PI / 180.0;
 
 bool is_lever_arm(const adjust::EstimatedParameter &p) { return p.name.rfind("lever_arm", 0) == 0; }
 
@@ -41,6 +42,12 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
     }
     out += printf_string("model: %d arcs, %d unknowns, sensor errors %s, initial values from %s\n", s.arcs, s.unknowns,
                          adjust::to_string(config.sensor_errors).c_str(), s.alignment_method.c_str());
+    if (!adjust::is_identity(config.imu_mounting)) {
+        const Eigen::Vector3d e = config.imu_mounting.euler_rad / kDeg;
+        out += printf_string("imu mounting: sensor axes %s, then roll %g, pitch %g, yaw %g deg into body FRD (lever "
+                             "arm, attitude and sensor errors are the body's)\n",
+                             adjust::format_imu_axes(config.imu_mounting.axes_sb).c_str(), e.x(), e.y(), e.z());
+    }
     out += printf_string("iterations: %d, converged: %s, rejection rounds: %d\n", s.iterations,
                          s.converged ? "yes" : "NO", s.rejection_rounds);
     out += printf_string("sigma0: %.4f (redundancy %lld); global test %s: v'Pv %.2f, accepted range [%.2f, %.2f]%s\n",
@@ -98,6 +105,8 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
                         {"passed", s.global_test_passed}};
     j["std_scaled_by_sigma0"] = s.std_scaled_by_sigma0;
     j["sensor_errors"] = adjust::to_string(config.sensor_errors);
+    j["imu_mounting"] = {{"axes", adjust::format_imu_axes(config.imu_mounting.axes_sb)},
+                         {"euler_deg", vector_json(config.imu_mounting.euler_rad / kDeg)}};
     j["alignment_method"] = s.alignment_method;
     nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
     for (const adjust::ImuGap &g : s.imu_gaps) {

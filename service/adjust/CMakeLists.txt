@@ -6,6 +6,7 @@ add_library(geotraj_adjust
     alignment.cpp
     arc_pass.cpp
     arcs.cpp
+    imu_mounting.cpp
     input_check.cpp
     normal_system.cpp
     process_noise.cpp

@@ -116,6 +116,8 @@ std::vector<std::string> setting_keys() {
             "output_rate_hz",
             "max_imu_gap_s",
             "gnss_time_offset_ms",
+            "imu_axes",
+            "imu_mounting_deg",
             "initial_heading_offset_deg",
             "heading_search",
             "threads"};
@@ -185,6 +187,14 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.max_imu_gap_s = parse_double(key, value);
     } else if (key == "gnss_time_offset_ms") {
         c.gnss_time_offset_s = parse_double(key, value) * 1e-3;
+    } else if (key == "imu_axes") {
+        try {
+            c.imu_mounting.axes_sb = parse_imu_axes(value);
+        } catch (const std::invalid_argument &e) {
+            throw bad(key, value, e.what());
+        }
+    } else if (key == "imu_mounting_deg") {
+        c.imu_mounting.euler_rad = parse_vector3(key, value) * kDeg; // roll, pitch, yaw
     } else if (key == "initial_heading_offset_deg") {
         c.initial_heading_offset_rad = parse_double(key, value) * kDeg;
     } else if (key == "heading_search") {

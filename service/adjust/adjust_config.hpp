@@ -3,6 +3,7 @@
 // `--set key=value` overrides; apply_setting() is the only parser of their values.
 #pragma once
 
+#include "service/adjust/imu_mounting.hpp"
 #include "service/nav/imu_errors.hpp"
 #include "service/nav/mechanization.hpp"
 
@@ -76,6 +77,12 @@ struct AdjustConfig {
     // before the adjustment, s (key gnss_time_offset_ms): a receiver whose position tags are
     // late by 20 ms against the IMU takes -20 ms. Known offsets only; none is estimated.
     double gnss_time_offset_s = 0.0;
+
+    // How the IMU sits in the body (keys imu_axes and imu_mounting_deg; service/adjust/imu_mounting.hpp):
+    // the increments are rotated into body FRD before anything else, so the lever arm, the
+    // output attitude and the sensor errors are in the body frame. Identity: the IMU's axes
+    // are body forward-right-down.
+    ImuMounting imu_mounting;
 
     // Added to the heading of every arc's initial values, rad: for convergence studies (how
     // far off the initial heading may be); 0 in production.

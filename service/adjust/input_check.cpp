@@ -91,6 +91,7 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
         }
         out.imu.push_back(s);
     }
+    mount_imu(out.imu, config.imu_mounting); // sensor axes into body FRD
     const int64_t t_begin = out.imu.front().utime - nav::s_to_utime(out.imu.front().dt_s);
     const int64_t t_end = out.imu.back().utime;
     const int64_t offset_us = std::llround(config.gnss_time_offset_s * 1e6); // |offset| <= 1 s (validate)

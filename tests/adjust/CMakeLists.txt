@@ -16,3 +16,6 @@ target_link_libraries(adjust_paper_reference_test PRIVATE geotraj_test_scenario)
 
 geotraj_test(adjust_rejection_test rejection_test.cpp)
 target_link_libraries(adjust_rejection_test PRIVATE geotraj_test_scenario)
+
+geotraj_test(adjust_imu_mounting_test imu_mounting_test.cpp)
+target_link_libraries(adjust_imu_mounting_test PRIVATE geotraj_test_processed_mission)

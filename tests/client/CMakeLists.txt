@@ -21,8 +21,10 @@ target_include_directories(client_trajectory_test SYSTEM PRIVATE ${GEOGRAPHICLIB
 
 geotraj_test(client_formats_test
     formats/event_times_test.cpp
+    formats/imu_rates_test.cpp
     formats/malformed_input_test.cpp
     formats/rtklib_pos_test.cpp
+    formats/rtklib_tag_test.cpp
     formats/sbet_test.cpp
     formats/text_readers_test.cpp
     formats/trajectory_csv_test.cpp
@@ -39,6 +41,12 @@ geotraj_test(client_adjust_cli_test commands/adjust_cli_test.cpp)
 target_link_libraries(client_adjust_cli_test PRIVATE geotraj_client_formats)
 target_compile_definitions(client_adjust_cli_test PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>")
 add_dependencies(client_adjust_cli_test geotraj)
+
+# The real walk from its logger's raw files (rates, time tag, stale reads, .pos) against its converted files.
+geotraj_test(client_raw_walk_cli_test commands/raw_walk_cli_test.cpp)
+target_link_libraries(client_raw_walk_cli_test PRIVATE geotraj_client_formats)
+target_compile_definitions(client_raw_walk_cli_test PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>")
+add_dependencies(client_raw_walk_cli_test geotraj)
 
 geotraj_test(client_simulate_cli_test commands/simulate_cli_test.cpp)
 target_link_libraries(client_simulate_cli_test PRIVATE geotraj_lcmtypes)

@@ -14,7 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <map>
 
 namespace geotraj::worker {
 namespace {
@@ -182,6 +184,49 @@ TEST_F(WorkerJobs, TheSolutionSaysHowManySamplesTheRecordingLost) {
         << row->message;
     ASSERT_EQ(solutions_.size(), 1u);
     EXPECT_EQ(solutions_[0].message, row->message);
+}
+
+} // namespace
+} // namespace geotraj::worker
+
+namespace geotraj::worker {
+namespace {
+
+// A mission recorded in the IMU's own axes (turned in its box) with the mounting among its
+// settings: the worker applies it on input, and stores the solution of the body-frame data.
+TEST_F(WorkerJobs, AMissionInTheSensorsAxesIsMountedByItsSettings) {
+    const storage::Settings mounting = {{"imu_axes", "-y,-x,-z"}, {"imu_mounting_deg", "1.5,-2,3"}};
+    adjust::AdjustConfig cfg;
+    for (const auto &[key, value] : mounting) {
+        adjust::apply_setting(cfg, key, value);
+    }
+    const Eigen::Matrix3d C_bs = adjust::sensor_to_body(cfg.imu_mounting).transpose();
+    test::Flight turned = *flight_;
+    for (nav::ImuSample &s : turned.imu.samples) {
+        s.dtheta_b = C_bs * s.dtheta_b;
+        s.dvel_b = C_bs * s.dvel_b;
+    }
+    const int64_t body_id = store_mission("body", true);
+    const int64_t sensor_id = test::store_flight(db_, "turned", "SIM-turned", turned, true, mounting);
+    JobRunner r = runner();
+    std::map<int64_t, int64_t> solution_of; // mission -> solution
+    while (const auto outcome = r.run_next()) {
+        ASSERT_TRUE(outcome->ok);
+        solution_of[storage::JobQueue(db_).find(outcome->job_id)->mission_id] = outcome->solution_id;
+    }
+    storage::SolutionRepo solutions(db_);
+    const auto body = solutions.epochs(solution_of.at(body_id));
+    const auto mounted = solutions.epochs(solution_of.at(sensor_id));
+    ASSERT_EQ(mounted.size(), body.size());
+    double max_dh = 0.0, max_dyaw = 0.0;
+    for (std::size_t i = 0; i < body.size(); ++i) {
+        max_dh = std::max(max_dh, std::abs(mounted[i].h_m - body[i].h_m));
+        max_dyaw = std::max(max_dyaw, std::abs(std::remainder(mounted[i].rpy_rad[2] - body[i].rpy_rad[2], 2 * M_PI)));
+    }
+    std::printf("worker: turned IMU with mounting settings vs body frame: heights within %.3g m, yaw within %.3g rad\n",
+                max_dh, max_dyaw);
+    EXPECT_LT(max_dh, 1e-6);
+    EXPECT_LT(max_dyaw, 1e-9); // not applied, it would be the sensor's yaw, 90 deg off
 }
 
 } // namespace

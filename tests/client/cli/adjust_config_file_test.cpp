@@ -104,6 +104,23 @@ TEST(AdjustConfigFile, NotAMapOrNotYaml) {
               "cannot open " + missing + ": No such file or directory");
 }
 
+// The mounting settings as geotrajd's engine section or an adjust config writes them: the
+// angles as a list, the axis map as a string; a bad map names the file and line.
+TEST(AdjustConfigFile, ImuMountingSettings) {
+    const test::TempDir dir;
+    const std::string path = dir.write("geotrajd.yaml", "database: /tmp/x.sqlite\n"
+                                                        "engine:\n"
+                                                        "  imu_axes: \"-y,-x,-z\"\n"
+                                                        "  imu_mounting_deg: [1.5, -2, 3]\n");
+    const adjust::AdjustConfig c = client::load_adjust_config(path);
+    EXPECT_EQ(adjust::format_imu_axes(c.imu_mounting.axes_sb), "-y,-x,-z");
+    EXPECT_LT((c.imu_mounting.euler_rad - Eigen::Vector3d(1.5, -2, 3) * M_PI / 180.0).norm(), 1e-15);
+    const std::string bad = dir.write("bad.yaml", "sensor_errors: bias\nimu_axes: x,y,-z\n");
+    EXPECT_EQ(error_of([&] { client::load_adjust_config(bad); }),
+              bad + ":2: setting imu_axes=\"x,y,-z\": a mirror image (determinant -1), not a rotation: the axes would "
+                    "make a left-handed frame; flip the sign of one axis");
+}
+
 TEST(AdjustConfigFile, KeyValueOverrides) {
     adjust::AdjustConfig c;
     client::apply_key_value(c, "arc_length_s=mission");

@@ -54,7 +54,7 @@ TEST(MalformedInput, ImuNotANumber) {
               dir.file("imu.txt") + ":2: not a number: 'abc'");
     EXPECT_EQ(imu_error(dir, "0.01" + kImuRow + "0.02 0 0 1.5x 0 0 -0.098\n"),
               dir.file("imu.txt") + ":2: not a number: '1.5x'");
-    EXPECT_EQ(imu_error(dir, "0.01,0,0,0,0,0,0\n"), dir.file("imu.txt") + ":1: not a number: '0.01,0,0,0,0,0,0'");
+    EXPECT_EQ(imu_error(dir, "0.01;0;0;0;0;0;0\n"), dir.file("imu.txt") + ":1: not a number: '0.01;0;0;0;0;0;0'");
 }
 
 TEST(MalformedInput, ImuNonFinite) {
