@@ -68,3 +68,12 @@ engine:
   dgps_std_scale_float: 1
   dgps_std_scale_dgps: 1
   dgps_std_scale_single: 1
+  # How the IMU sits in the body, applied to every IMU increment before the adjustment (so the
+  # lever arm, the output attitude and the sensor errors are in the body frame FRD):
+  # imu_axes names the signed sensor axis that is body forward, right, down (each of x, y, z
+  # once, a rotation: determinant +1), e.g. "-y,-x,-z"; imu_mounting_deg gives roll, pitch, yaw
+  # of the body relative to the sensor axes (Groves's Euler_to_CTM: C_s^b, f_b = C_s^b f_s; the
+  # real walk's box is [180, 0, -90], the same as "-y,-x,-z"). Both given: the axis map first,
+  # then the angles from the mapped axes into the body. Defaults: the sensor axes are the body's.
+  imu_axes: "x,y,z"
+  imu_mounting_deg: [0, 0, 0]

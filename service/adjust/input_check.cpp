@@ -161,6 +161,7 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
         out.imu.push_back(s);
         p = s;
     }
+    mount_imu(out.imu, config.imu_mounting); // sensor axes into body FRD
 
     // The IMU data cover [start of the first interval, last sample], less the breaks.
     const int64_t t_begin = out.imu.front().utime - nav::s_to_utime(out.imu.front().dt_s);
