@@ -33,7 +33,7 @@ work="$2"
 ip link set lo up
 ip link set lo multicast on
 ip route add 224.0.0.0/4 dev lo
-geotraj="$repo/build/client/geotraj"
+geotraj="$repo/build/client/commands/geotraj"
 geotrajd="$repo/build/service/geotrajd"
 config="$work/geotrajd.yaml"
 

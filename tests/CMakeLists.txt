@@ -43,3 +43,7 @@ add_subdirectory(service)
 add_test(NAME layer_check_test
          COMMAND ${CMAKE_COMMAND} -DCHECK=${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layer_check -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/layer_check_test.cmake)
+
+# The programs the README's first command (deploy/demo.sh) runs are where the build puts them.
+add_test(NAME demo_paths_test
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/deploy/demo_paths_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
