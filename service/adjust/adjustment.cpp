@@ -188,7 +188,6 @@ public:
             req.interval_us = interval;
             req.include_start = k == 0 || arcs_[ku].after_break;
             req.variance_scale = variance_scale;
-            req.bridge_at = [this](int64_t t) { return bridge_at(t); };
             req.out = &parts[ku];
             parts[ku].reserve(arcs_[ku].imu_end - arcs_[ku].imu_begin + 1);
             linearize_arc(ctx, arcs_[ku], est, k, &req);
@@ -329,14 +328,6 @@ private:
             constrain(sys.shared()(i, i), sys.rhs_shared()[i], value,
                       m >= 0 ? prior_std(m) : config_.lever_arm_prior_m);
         }
-    }
-
-    // The bridged IMU gap that time t lies in, or nullptr.
-    const BridgeNoise *bridge_at(int64_t t) const {
-        const auto &b = input_.bridge_noise;
-        const auto it =
-            std::upper_bound(b.begin(), b.end(), t, [](int64_t u, const BridgeNoise &n) { return u < n.end_utime; });
-        return it != b.end() && it->begin_utime < t ? &*it : nullptr;
     }
 
     // The a-priori std of sensor-error parameter m.

@@ -182,8 +182,16 @@ Matrix9d noise_at(const ArcLinearization &lin, double tau_s) {
     return lin.noise[i];
 }
 
+// The bridged IMU gap that time t lies in, or nullptr.
+const BridgeNoise *bridge_containing(const std::vector<BridgeNoise> &bridges, int64_t t) {
+    const auto it = std::upper_bound(bridges.begin(), bridges.end(), t,
+                                     [](int64_t u, const BridgeNoise &n) { return u < n.end_utime; });
+    return it != bridges.end() && it->begin_utime < t ? &*it : nullptr;
+}
+
 TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &c, const UnknownLayout &layout,
-                             const OutputRequest &req, const Arc &arc, bool arc_has_gap) {
+                             const OutputRequest &req, const Arc &arc, bool arc_has_gap,
+                             const std::vector<BridgeNoise> &bridges) {
     TrajectoryEpoch e;
     e.state = x[0];
     const auto J = state_jacobian(x, c, layout);
@@ -204,7 +212,7 @@ TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &
         }
         cov += noise_at(*req.previous, tau);
     }
-    if (const BridgeNoise *b = req.bridge_at ? req.bridge_at(x[0].utime) : nullptr) {
+    if (const BridgeNoise *b = bridge_containing(bridges, x[0].utime)) {
         // Inside a bridged gap the interpolated rates err by (f_std, w_std) since the gap's start
         // (after it, the process noise carries the step the whole gap left).
         const double u = static_cast<double>(x[0].utime - b->begin_utime) * 1e-6;
@@ -299,9 +307,10 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
         const double to = i == fix_t.size() ? arc_T : fix_t[i];
         has_gap = has_gap || to - from > 5.0;
     }
+    const auto &bridges = ctx.input.bridge_noise;
     if (output != nullptr && output->include_start) {
         current_states();
-        output->out->push_back(output_epoch(x_now, c, layout, *output, arc, has_gap));
+        output->out->push_back(output_epoch(x_now, c, layout, *output, arc, has_gap, bridges));
     }
 
     // Nominal trajectory samples for the process noise, one per second.
@@ -310,7 +319,6 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     Eigen::Vector3d dv_acc = Eigen::Vector3d::Zero();
     double dt_acc = 0.0;
     double bridged_pos_var = 0.0, bridged_vel_var = 0.0, bridged_att_var = 0.0;
-    const auto &bridges = ctx.input.bridge_noise;
     auto bridge = std::upper_bound(bridges.begin(), bridges.end(), arc.imu_begin,
                                    [](std::size_t i, const BridgeNoise &b) { return i < b.imu_end; });
 
@@ -352,7 +360,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
             if (slot != last_output_slot) {
                 last_output_slot = slot;
                 current_states();
-                output->out->push_back(output_epoch(x_now, c, layout, *output, arc, has_gap));
+                output->out->push_back(output_epoch(x_now, c, layout, *output, arc, has_gap, bridges));
             }
         }
     }

@@ -13,7 +13,6 @@
 
 #include <Eigen/Core>
 
-#include <functional>
 #include <vector>
 
 namespace geotraj::adjust {
@@ -68,8 +67,6 @@ struct OutputRequest {
     int64_t interval_us = 0;                    // 0 = every IMU sample
     bool include_start = false;                 // also output the arc's initial state
     double variance_scale = 1.0;                // sigma0^2 when the std are scaled a posteriori
-    // The bridged gap an epoch time lies in (nullptr: none), for the bridge's own error.
-    std::function<const BridgeNoise *(int64_t)> bridge_at;
     std::vector<TrajectoryEpoch> *out = nullptr;
 };
 

@@ -60,6 +60,19 @@ void bridge(const nav::ImuSample &a, const nav::ImuSample &b, int64_t missing, s
     }
 }
 
+// The time without samples between p and s (after s's own interval) and the samples it holds.
+struct Interval {
+    double gap_s = 0.0;
+    int64_t missing = 0;
+};
+
+Interval interval_before(const nav::ImuSample &p, const nav::ImuSample &s) {
+    Interval v;
+    v.gap_s = static_cast<double>(s.utime - p.utime) * 1e-6 - s.dt_s;
+    v.missing = static_cast<int64_t>(std::llround(v.gap_s / s.dt_s));
+    return v;
+}
+
 // What a bridge may miss: the true rate during the gap lies somewhere between the rates
 // either side, taken as uniform between them (the variance of a uniform distribution,
 // (r_b - r_a)^2 / 12; Koch 1999, §2.4), spread over the three axes.
@@ -90,11 +103,10 @@ ClockCheck check_imu_clock(const std::vector<nav::ImuSample> &imu, double max_ga
     double sum_dt = 0.0, elapsed = 0.0;
     std::size_t n = 0;
     for (std::size_t i = 1; i < imu.size(); ++i) {
-        const double step_s = static_cast<double>(imu[i].utime - imu[i - 1].utime) * 1e-6;
-        const double gap_s = step_s - imu[i].dt_s;
-        if (std::llround(gap_s / imu[i].dt_s) == 0 && gap_s <= max_gap_s) {
+        const Interval v = interval_before(imu[i - 1], imu[i]);
+        if (v.missing == 0 && v.gap_s <= max_gap_s) {
             sum_dt += imu[i].dt_s;
-            elapsed += step_s;
+            elapsed += static_cast<double>(imu[i].utime - imu[i - 1].utime) * 1e-6;
             ++n;
         }
     }
@@ -146,8 +158,7 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
                 throw AdjustError("IMU time does not increase at " + format_gps_time(s.utime) +
                                   " (previous sample at " + format_gps_time(p.utime) + ")");
             }
-            const double gap_s = static_cast<double>(s.utime - p.utime) * 1e-6 - s.dt_s;
-            const auto missing = static_cast<int64_t>(std::llround(gap_s / s.dt_s));
+            const auto [gap_s, missing] = interval_before(p, s);
             if (missing > 0 && gap_s > config.max_imu_gap_s) {
                 out.gaps.push_back({p.utime, missing, gap_s, false});
                 out.breaks.push_back(out.imu.size());
