@@ -54,9 +54,20 @@ log:
 # Engine settings of every job (keys of adjust::apply_setting, as in `geotraj adjust --set`);
 # a mission's own settings and a reprocess request's overrides take precedence.
 engine:
+  # The IMU grade's preset (navigation, tactical, mems, consumer): the noise model's starting
+  # values, the sensor-error priors and the arc length (README "The smoother and the noise
+  # model"); the other keys here override it. Left out: the settings below, and the presets of
+  # poorer grades in turn when their solution rejects many DGPS epochs.
+  # imu_grade: navigation
   sensor_errors: bias+scale
   arc_length_s: 60
   max_iterations: 20
+  # The last stage, a smoother of the error state about the adjusted solution: one continuous
+  # trajectory, the IMU noise in the model of the DGPS residuals (false: the arcs end to end).
+  smoother: true
+  # estimate: the IMU noise densities and the DGPS std factors estimated from the data (the
+  # figures set here are the starting values); fixed: used as set.
+  noise_model: estimate
   # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
   # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.
   gnss_time_offset_ms: 0

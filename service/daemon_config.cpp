@@ -199,9 +199,7 @@ DaemonConfig load_config(const std::string &path) {
 
 adjust::AdjustConfig engine_config(const DaemonConfig &c) {
     adjust::AdjustConfig engine;
-    for (const auto &[key, value] : c.engine) {
-        adjust::apply_setting(engine, key, value);
-    }
+    adjust::apply_settings(engine, c.engine);
     adjust::validate(engine);
     return engine;
 }

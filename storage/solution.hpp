@@ -96,4 +96,8 @@ struct SensorErrorRow {
     bool operator==(const SensorErrorRow &) const = default;
 };
 
+// Rows of sensor_errors whose name begins with this hold the smoother's noise model
+// (adjust::AdjustSummary::noise) in the units of the settings: "noise_arw" in deg/sqrt(h).
+inline constexpr std::string_view kNoiseModelPrefix = "noise_";
+
 } // namespace geotraj::storage

@@ -82,13 +82,19 @@ adjust::AdjustConfig load_adjust_config(const std::string &path) {
         throw std::runtime_error(where(path, engine.Mark()) + ": the engine section must be a map of settings");
     }
     const YAML::Node settings = engine ? engine : root;
-    for (const auto &kv : settings) {
-        const std::string key = kv.first.Scalar();
-        const std::string value = setting_text(path, kv.first, kv.second);
-        try {
-            adjust::apply_setting(config, key, value);
-        } catch (const std::invalid_argument &e) {
-            throw std::runtime_error(where(path, kv.first.Mark()) + ": " + e.what());
+    // imu_grade first: the other keys override its preset whatever their order
+    for (const bool grade : {true, false}) {
+        for (const auto &kv : settings) {
+            const std::string key = kv.first.Scalar();
+            if ((key == "imu_grade") != grade) {
+                continue;
+            }
+            const std::string value = setting_text(path, kv.first, kv.second);
+            try {
+                adjust::apply_setting(config, key, value);
+            } catch (const std::invalid_argument &e) {
+                throw std::runtime_error(where(path, kv.first.Mark()) + ": " + e.what());
+            }
         }
     }
     try {

@@ -89,6 +89,7 @@ DisplayParameter display(const storage::SensorErrorRow &r) {
 }
 
 bool is_lever_arm(const storage::SensorErrorRow &r) { return r.name.rfind("lever_arm", 0) == 0; }
+bool is_noise_model(const storage::SensorErrorRow &r) { return r.name.rfind(storage::kNoiseModelPrefix, 0) == 0; }
 
 std::string num(double v, const char *format) {
     if (!std::isfinite(v)) {
@@ -138,10 +139,19 @@ nlohmann::ordered_json show_json(const ShownSolution &v) {
     sj["input_figures"] = s.input ? input_figures_json(input_figures(*s.input)) : nullptr;
     j["solution"] = std::move(sj);
     nlohmann::ordered_json errors = nlohmann::ordered_json::array();
+    nlohmann::ordered_json noise = nlohmann::ordered_json::array();
     for (const storage::SensorErrorRow &r : v.sensor_errors) {
-        errors.push_back(parameter_json(adjust::EstimatedParameter{r.name, r.value, r.std, r.unit}));
+        if (is_noise_model(r)) {
+            noise.push_back({{"name", r.name.substr(storage::kNoiseModelPrefix.size())},
+                             {"value", r.value},
+                             {"std", r.std},
+                             {"unit", r.unit}});
+        } else {
+            errors.push_back(parameter_json(adjust::EstimatedParameter{r.name, r.value, r.std, r.unit}));
+        }
     }
     j["sensor_errors"] = std::move(errors);
+    j["noise_model"] = std::move(noise);
     if (v.accuracy) {
         static const char *const ned[3] = {"n", "e", "d"};
         static const char *const rpy[3] = {"roll", "pitch", "yaw"};
@@ -203,8 +213,17 @@ void print_text(const ShownSolution &v) {
         std::printf("lever arm (antenna minus IMU centre, body FRD): %s %s %s m\n",
                     num(s.lever_arm_m[0], "%.4f").c_str(), num(s.lever_arm_m[1], "%.4f").c_str(),
                     num(s.lever_arm_m[2], "%.4f").c_str());
-        bool header = false;
+        bool header = false, noise_header = false;
         for (const storage::SensorErrorRow &r : v.sensor_errors) {
+            if (is_noise_model(r)) {
+                if (!noise_header) {
+                    std::printf("noise model of the smoother (value +- std):\n");
+                    noise_header = true;
+                }
+                std::printf("  %-27s %12.5g +- %-10.3g %s\n", r.name.substr(storage::kNoiseModelPrefix.size()).c_str(),
+                            r.value, r.std, r.unit.c_str());
+                continue;
+            }
             if (!header) {
                 std::printf("estimated sensor errors (value +- std):\n");
                 header = true;

@@ -79,13 +79,30 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
     if (!sensor_header) {
         out += "estimated sensor errors: none (sensor_errors = none)\n";
     }
+    if (!s.noise_model.empty()) {
+        out += printf_string("noise model (%s%s%s):\n", s.noise_model.c_str(),
+                             s.imu_grade.empty() ? "" : (", from the " + s.imu_grade + " preset").c_str(),
+                             s.noise_model == "estimated"
+                                 ? printf_string(" in %d steps, %s", s.noise_iterations,
+                                                 s.noise_converged ? "converged" : "NOT converged")
+                                       .c_str()
+                                 : "");
+        for (const adjust::EstimatedParameter &p : s.noise) {
+            out += printf_string("  %-27s %12.5g +- %-10.3g %s\n", p.name.c_str(), p.value, p.std, p.unit.c_str());
+        }
+    }
+    const adjust::ContinuitySummary &c = s.continuity;
+    out += printf_string("continuity: largest position step the velocity does not explain %.3f mm; velocity kink "
+                         "%.3f mm/s, attitude kink %.2g deg, position std step %.3f mm\n",
+                         c.max_position_step_m * 1e3, c.max_velocity_kink_mps * 1e3, c.max_attitude_kink_rad / kDeg,
+                         c.max_position_std_step_m * 1e3);
     if (!result.arc_biases.empty()) {
         out += printf_string("  biases estimated per arc (%zu arcs): the values above are mission means; "
                              "per-arc values with --json\n",
                              result.arc_biases.size());
     }
-    out += printf_string("processing time: %.3f s (mechanization %.3f s, solve %.3f s)\n", s.processing_time_s,
-                         s.mechanization_time_s, s.solve_time_s);
+    out += printf_string("processing time: %.3f s (mechanization %.3f s, solve %.3f s, smoother %.3f s)\n",
+                         s.processing_time_s, s.mechanization_time_s, s.solve_time_s, s.smoother_time_s);
     if (!s.message.empty()) {
         out += "note: " + s.message + "\n";
     }
@@ -142,10 +159,30 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
                               {"gyro_bias_std_deg_per_h", vector_json(gyro_std_deg_per_h)}});
     }
     j["arc_biases"] = arc_biases;
+    j["continuity"] = {{"max_position_step_m", s.continuity.max_position_step_m},
+                       {"max_position_step_utime_us", s.continuity.max_position_step_utime},
+                       {"max_velocity_kink_mps", s.continuity.max_velocity_kink_mps},
+                       {"max_attitude_kink_deg", s.continuity.max_attitude_kink_rad / kDeg},
+                       {"max_position_std_step_m", s.continuity.max_position_std_step_m}};
+    if (!s.noise_model.empty()) {
+        nlohmann::ordered_json noise = nlohmann::ordered_json::array();
+        for (const adjust::EstimatedParameter &p : s.noise) {
+            noise.push_back({{"name", p.name}, {"value", p.value}, {"std", p.std}, {"unit", p.unit}});
+        }
+        j["noise_model"] = {{"source", s.noise_model},
+                            {"imu_grade", s.imu_grade},
+                            {"smoother_runs", s.smoother_runs},
+                            {"smoother_largest_correction_std", s.smoother_largest_correction},
+                            {"iterations", s.noise_iterations},
+                            {"converged", s.noise_converged},
+                            {"components", noise}};
+    }
     j["lever_arm_m"] = vector_json(result.lever_arm_m);
     j["lever_arm_estimated"] = config.estimate_lever_arm;
-    j["time_s"] = {
-        {"processing", s.processing_time_s}, {"mechanization", s.mechanization_time_s}, {"solve", s.solve_time_s}};
+    j["time_s"] = {{"processing", s.processing_time_s},
+                   {"mechanization", s.mechanization_time_s},
+                   {"solve", s.solve_time_s},
+                   {"smoother", s.smoother_time_s}};
     j["message"] = s.message;
     j["trajectory_epochs"] = result.trajectory.size();
     return j;
@@ -161,7 +198,9 @@ nlohmann::ordered_json truth_comparison_json(const TruthComparison &c) {
             {"vel_rms_ned_mps", vector_json(c.vel_rms_ned_mps)},
             {"vel_max_ned_mps", vector_json(c.vel_max_ned_mps)},
             {"rpy_rms_deg", vector_json(c.rpy_rms_deg)},
-            {"rpy_max_deg", vector_json(c.rpy_max_deg)}};
+            {"rpy_max_deg", vector_json(c.rpy_max_deg)},
+            {"normalized_rms", c.normalized_rms},
+            {"normalized_rms_pos_vel_att", vector_json(c.normalized_rms_pva)}};
 }
 
 } // namespace geotraj::client

@@ -290,12 +290,27 @@ std::string residual_section(const ReportData &d) {
 
 std::string sensor_error_section(const ReportData &d) {
     std::string out = "<section id=\"sensor-errors\">\n<h2>Sensor errors</h2>\n";
-    if (d.sensor_errors.empty()) {
+    const bool only_noise_model =
+        std::all_of(d.sensor_errors.begin(), d.sensor_errors.end(),
+                    [](const storage::SensorErrorRow &e) { return e.name.rfind(storage::kNoiseModelPrefix, 0) == 0; });
+    if (d.sensor_errors.empty() || only_noise_model) {
         return out + "<p>The solution estimated no sensor errors.</p>\n</section>\n";
     }
     std::vector<DisplayParameter> shown;
+    std::string noise;
     for (const storage::SensorErrorRow &e : d.sensor_errors) {
+        if (e.name.rfind(storage::kNoiseModelPrefix, 0) == 0) {
+            noise += "<tr><td>" + html_escape(e.name.substr(storage::kNoiseModelPrefix.size())) + "</td><td>" +
+                     number_g(e.value) + "</td><td>" + number_g(e.std) + "</td><td>" + html_escape(e.unit) +
+                     "</td></tr>\n";
+            continue;
+        }
         shown.push_back(to_display_units(adjust::EstimatedParameter{e.name, e.value, e.std, e.unit}));
+    }
+    if (!noise.empty()) {
+        out += "<h3>Noise model of the smoother</h3>\n<table id=\"noise-model-table\">\n<tr><th>component</th>"
+               "<th>value</th><th>std</th><th>unit</th></tr>\n" +
+               noise + "</table>\n";
     }
     out += "<table id=\"sensor-error-table\">\n<tr><th>parameter</th><th>estimate</th><th>std</th><th>unit</th>"
            "<th>|estimate| / std</th></tr>\n";

@@ -45,6 +45,8 @@ TruthComparison compare_to_truth(const std::vector<nav::NavState> &truth,
     }
     TruthComparison c;
     Accumulator pos, vel, rpy;
+    Eigen::Vector3d norm_sq = Eigen::Vector3d::Zero();
+    int64_t norm_n = 0;
     std::size_t k = 0; // solution[k].utime <= t < solution[k + 1].utime
     for (const nav::NavState &t : truth) {
         if (t.utime < solution.front().state.utime || t.utime > solution.back().state.utime) {
@@ -59,13 +61,22 @@ TruthComparison compare_to_truth(const std::vector<nav::NavState> &truth,
             const nav::NavState &b = solution[k + 1].state;
             x = interpolate(a, b, static_cast<double>(t.utime - a.utime) / static_cast<double>(b.utime - a.utime));
         }
-        pos.add(adjust::position_difference_ned(x.pos, t.pos));
-        vel.add(x.vel_n - t.vel_n);
+        const Eigen::Vector3d dp = adjust::position_difference_ned(x.pos, t.pos);
+        const Eigen::Vector3d dv = x.vel_n - t.vel_n;
+        pos.add(dp);
+        vel.add(dv);
         const nav::Euler ex = nav::quat_to_euler(x.q_bn);
         const nav::Euler et = nav::quat_to_euler(t.q_bn);
-        rpy.add(Eigen::Vector3d(nav::wrap_pi(ex.roll_rad - et.roll_rad), nav::wrap_pi(ex.pitch_rad - et.pitch_rad),
-                                nav::wrap_pi(ex.yaw_rad - et.yaw_rad)) *
-                kRadToDeg);
+        const Eigen::Vector3d da(nav::wrap_pi(ex.roll_rad - et.roll_rad), nav::wrap_pi(ex.pitch_rad - et.pitch_rad),
+                                 nav::wrap_pi(ex.yaw_rad - et.yaw_rad));
+        rpy.add(da * kRadToDeg);
+        const adjust::TrajectoryEpoch &s = solution[k];
+        if (s.std_pos_ned_m.minCoeff() > 0.0 && s.std_vel_ned_mps.minCoeff() > 0.0 && s.std_rpy_rad.minCoeff() > 0.0) {
+            norm_sq += Eigen::Vector3d(dp.cwiseQuotient(s.std_pos_ned_m).squaredNorm(),
+                                       dv.cwiseQuotient(s.std_vel_ned_mps).squaredNorm(),
+                                       da.cwiseQuotient(s.std_rpy_rad).squaredNorm());
+            ++norm_n;
+        }
         if (c.epochs == 0) {
             c.first_utime = t.utime;
         }
@@ -84,6 +95,10 @@ TruthComparison compare_to_truth(const std::vector<nav::NavState> &truth,
     c.rpy_rms_deg = rpy.rms(c.epochs);
     c.rpy_max_deg = rpy.max_abs;
     c.pos_rms_3d_m = c.pos_rms_ned_m.norm();
+    if (norm_n > 0) {
+        c.normalized_rms_pva = (norm_sq / (3.0 * static_cast<double>(norm_n))).cwiseSqrt();
+        c.normalized_rms = std::sqrt(norm_sq.sum() / (9.0 * static_cast<double>(norm_n)));
+    }
     return c;
 }
 
@@ -106,6 +121,9 @@ std::string format_truth_table(const TruthComparison &c) {
     row("attitude rms deg", c.rpy_rms_deg);
     row("attitude max deg", c.rpy_max_deg);
     std::snprintf(line, sizeof line, "  position rms 3D %.4f m\n", c.pos_rms_3d_m);
+    out += line;
+    std::snprintf(line, sizeof line, "  rms(error/std) %.2f (position %.2f, velocity %.2f, attitude %.2f)\n",
+                  c.normalized_rms, c.normalized_rms_pva.x(), c.normalized_rms_pva.y(), c.normalized_rms_pva.z());
     out += line;
     return out;
 }

@@ -25,6 +25,10 @@ struct TruthComparison {
     Eigen::Vector3d rpy_rms_deg = Eigen::Vector3d::Zero(); // roll, pitch, yaw (modulo 360)
     Eigen::Vector3d rpy_max_deg = Eigen::Vector3d::Zero();
     double pos_rms_3d_m = 0.0; // sqrt of the summed squares of pos_rms_ned_m
+    // Honesty of the std: RMS of error / std over the components of position, velocity and
+    // attitude (1 when the std are right), and over all nine; 0 without std.
+    Eigen::Vector3d normalized_rms_pva = Eigen::Vector3d::Zero();
+    double normalized_rms = 0.0;
 };
 
 // Throws std::runtime_error when no truth epoch lies within the solution.

@@ -6,10 +6,15 @@ add_library(geotraj_adjust
     alignment.cpp
     arc_pass.cpp
     arcs.cpp
+    continuity.cpp
+    error_dynamics.cpp
     imu_mounting.cpp
     input_check.cpp
+    noise_estimation.cpp
     normal_system.cpp
     process_noise.cpp
+    smoother.cpp
+    smoother_nodes.cpp
     statistics.cpp
     unknowns.cpp
 )

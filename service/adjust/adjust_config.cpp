@@ -123,6 +123,9 @@ std::vector<std::string> setting_keys() {
             "imu_mounting_deg",
             "initial_heading_offset_deg",
             "heading_search",
+            "smoother",
+            "imu_grade",
+            "noise_model",
             "threads"};
 }
 
@@ -208,6 +211,30 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.initial_heading_offset_rad = parse_double(key, value) * kDeg;
     } else if (key == "heading_search") {
         c.heading_search = parse_bool(key, value);
+    } else if (key == "imu_grade") {
+        ImuGrade g = ImuGrade::Navigation;
+        if (value == "navigation") {
+            g = ImuGrade::Navigation;
+        } else if (value == "tactical") {
+            g = ImuGrade::Tactical;
+        } else if (value == "mems") {
+            g = ImuGrade::Mems;
+        } else if (value == "consumer") {
+            g = ImuGrade::Consumer;
+        } else {
+            throw bad(key, value, "expected navigation, tactical, mems or consumer");
+        }
+        apply_imu_grade(c, g);
+    } else if (key == "smoother") {
+        c.smoother = parse_bool(key, value);
+    } else if (key == "noise_model") {
+        if (value == "estimate") {
+            c.noise_model = NoiseModelMode::Estimate;
+        } else if (value == "fixed") {
+            c.noise_model = NoiseModelMode::Fixed;
+        } else {
+            throw bad(key, value, "expected estimate or fixed");
+        }
     } else if (key == "threads") {
         c.threads = static_cast<int>(parse_double(key, value));
     } else {
@@ -219,12 +246,59 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
     }
 }
 
+std::string to_string(ImuGrade grade) {
+    switch (grade) {
+    case ImuGrade::Navigation:
+        return "navigation";
+    case ImuGrade::Tactical:
+        return "tactical";
+    case ImuGrade::Mems:
+        return "mems";
+    case ImuGrade::Consumer:
+        break;
+    }
+    return "consumer";
+}
+
+void apply_imu_grade(AdjustConfig &c, ImuGrade grade) {
+    // Typical figures of each grade (Groves 2013 §4.4, tables 4.1 and 4.2; Titterton & Weston
+    // 2004 ch. 8) as starting values of the estimated noise model, and sensor-error priors
+    // wide enough for the grade's turn-on biases and scale factors.
+    struct Preset {
+        double arw_deg_per_sqrt_h, vrw_mps_per_sqrt_h, gyro_bi_deg_per_h, accel_bi_mgal, tau_s;
+        double accel_prior_mgal, gyro_prior_deg_per_h, scale_prior_ppm, arc_s;
+    };
+    constexpr Preset kPresets[] = {
+        {0.003, 0.03, 0.027, 15.0, 14400.0, 5000.0, 100.0, 10000.0, 60.0}, // navigation
+        {0.1, 0.05, 1.0, 50.0, 3600.0, 10000.0, 300.0, 10000.0, 60.0},     // tactical
+        {0.3, 0.1, 10.0, 200.0, 600.0, 50000.0, 2000.0, 20000.0, 30.0},    // mems
+        {1.0, 0.3, 50.0, 1000.0, 300.0, 100000.0, 5000.0, 50000.0, 10.0},  // consumer
+    };
+    const Preset &p = kPresets[static_cast<int>(grade)];
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    c.imu_grade = grade;
+    c.arw_rad_per_sqrt_s = p.arw_deg_per_sqrt_h * kDeg / 60.0;
+    c.vrw_mps_per_sqrt_s = p.vrw_mps_per_sqrt_h / 60.0;
+    c.gyro_bias_instability_radps = p.gyro_bi_deg_per_h * kDeg / 3600.0;
+    c.accel_bias_instability_mps2 = p.accel_bi_mgal * 1e-5;
+    c.bias_correlation_time_s = p.tau_s;
+    c.accel_bias_prior_mps2 = p.accel_prior_mgal * 1e-5;
+    c.gyro_bias_prior_radps = p.gyro_prior_deg_per_h * kDeg / 3600.0;
+    c.scale_prior = p.scale_prior_ppm * 1e-6;
+    c.arc_length_s = p.arc_s;
+}
+
 void validate(const AdjustConfig &c) {
     auto require = [](bool ok, const std::string &what) {
         if (!ok) {
             throw std::invalid_argument("invalid adjustment settings: " + what);
         }
     };
+    require(!c.smoother || c.noise_model != NoiseModelMode::Estimate ||
+                (c.arw_rad_per_sqrt_s > 0.0 && c.vrw_mps_per_sqrt_s > 0.0 && c.gyro_bias_instability_radps > 0.0 &&
+                 c.accel_bias_instability_mps2 > 0.0),
+            "noise_model estimate starts from the noise figures: arw, vrw and both bias instabilities must be "
+            "positive (or set noise_model: fixed)");
     require(c.arc_length_s == 0.0 || c.arc_length_s >= 1.0, "arc_length_s must be 0 (one arc) or at least 1 s");
     require(c.arw_rad_per_sqrt_s > 0.0, "arw_deg_per_sqrt_h must be positive");
     require(c.vrw_mps_per_sqrt_s > 0.0, "vrw_mps_per_sqrt_h must be positive");

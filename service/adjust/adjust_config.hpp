@@ -9,11 +9,21 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace geotraj::adjust {
+
+// The IMU grades of the presets (key imu_grade, apply_imu_grade): navigation (ring-laser or
+// fibre-optic gyros), tactical, MEMS (an industrial MEMS unit), consumer (a phone or a hobby
+// board).
+enum class ImuGrade { Navigation, Tactical, Mems, Consumer };
+
+// Where the noise model comes from: the settings as they are, or estimated from the data
+// with the settings as starting values (noise_estimation.hpp).
+enum class NoiseModelMode { Fixed, Estimate };
 
 struct AdjustConfig {
     // Which IMU sensor errors are unknowns (paper §4): none | bias | bias+scale | full.
@@ -98,6 +108,20 @@ struct AdjustConfig {
     // with the initial headings turned by 90, 180 and 270 deg and keep the best start.
     bool heading_search = true;
 
+    // The last stage (smoother.hpp): the error state smoothed around the adjusted solution with
+    // the IMU noise, which gives one continuous trajectory, DGPS residuals tested against
+    // their innovations and sigma0 from them. Off: the arcs' own mechanizations and the
+    // least-squares statistics, as the paper has them.
+    bool smoother = true;
+    // The grade imu_grade named (its preset was applied when the key was read); none: the
+    // settings as they are (the navigation grade's by default), and when their solution rejects
+    // many DGPS epochs or does not settle, the adjustment is run again with the presets of the
+    // poorer grades in turn (adjustment.hpp).
+    std::optional<ImuGrade> imu_grade;
+    // With the smoother: the IMU noise densities and the DGPS variance factors estimated from
+    // the data (the values above are the starting values), or used as set.
+    NoiseModelMode noise_model = NoiseModelMode::Estimate;
+
     // Worker threads for the arcs (0 = hardware concurrency).
     int threads = 0;
 };
@@ -106,6 +130,21 @@ struct AdjustConfig {
 // from its text. Throws std::invalid_argument naming the key and saying what is wrong.
 void apply_setting(AdjustConfig &config, std::string_view key, std::string_view value);
 
+// Applies one layer of settings (key -> value pairs, e.g. a std::map): imu_grade first, so that
+// the other keys of the layer override its preset whatever their order.
+template <typename Settings> void apply_settings(AdjustConfig &config, const Settings &settings) {
+    for (const auto &[key, value] : settings) {
+        if (key == "imu_grade") {
+            apply_setting(config, key, value);
+        }
+    }
+    for (const auto &[key, value] : settings) {
+        if (key != "imu_grade") {
+            apply_setting(config, key, value);
+        }
+    }
+}
+
 // All keys apply_setting accepts, for help texts and error messages.
 std::vector<std::string> setting_keys();
 
@@ -113,5 +152,10 @@ std::vector<std::string> setting_keys();
 void validate(const AdjustConfig &config);
 
 std::string to_string(nav::ImuErrorSet set);
+std::string to_string(ImuGrade grade);
+
+// Sets the grade's starting values of the noise model, a-priori std of the sensor errors,
+// bias correlation time and arc length (the table in README.md, "Engine settings").
+void apply_imu_grade(AdjustConfig &config, ImuGrade grade);
 
 } // namespace geotraj::adjust

@@ -4,8 +4,10 @@
 #include "service/adjust/alignment.hpp"
 #include "service/adjust/arc_pass.hpp"
 #include "service/adjust/arcs.hpp"
+#include "service/adjust/continuity.hpp"
 #include "service/adjust/input_check.hpp"
 #include "service/adjust/normal_system.hpp"
+#include "service/adjust/smoother.hpp"
 #include "service/adjust/statistics.hpp"
 
 #include <Eigen/Cholesky>
@@ -14,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -467,10 +470,53 @@ EpochTest epoch_test(const ObservationRow &row, const Eigen::MatrixXd &joint, bo
     return t;
 }
 
+// sigma0 and the global test of v'Pv (or the sum of the normalized innovations) against
+// chi^2(redundancy) at significance alpha (Koch 1999 §4.1.5), from sum.redundancy.
+void set_global_test(AdjustSummary &sum, double statistic, double alpha) {
+    sum.global_test_statistic = statistic;
+    sum.sigma0 = sum.redundancy > 0 ? std::sqrt(statistic / static_cast<double>(sum.redundancy)) : 0.0;
+    sum.global_test_passed = false;
+    if (sum.redundancy > 0) {
+        const double r = static_cast<double>(sum.redundancy);
+        sum.global_test_lower = chi2_quantile(alpha / 2.0, r);
+        sum.global_test_upper = chi2_quantile(1.0 - alpha / 2.0, r);
+        sum.global_test_passed = statistic >= sum.global_test_lower && statistic <= sum.global_test_upper;
+    }
+}
+
+// The noise model in the units of the settings: a density q = c^2 s^2 shown as s, its std by
+// linear propagation, s_std = q_std / (2 sqrt(q)) / c.
+std::vector<EstimatedParameter> noise_parameters(const NoiseModel &m, const NoiseModelStd &sd,
+                                                 const AdjustConfig &config) {
+    constexpr double kDegPerRad = 180.0 / M_PI;
+    const double tau = config.bias_correlation_time_s;
+    std::vector<EstimatedParameter> out;
+    auto add = [&](const std::string &name, double q, double q_std, double factor, const std::string &unit) {
+        const double s = std::sqrt(std::max(q, 0.0));
+        out.push_back({name, s * factor, s > 0.0 ? q_std / (2.0 * s) * factor : 0.0, unit});
+    };
+    add("vrw", m.q[kVrw], sd.q[kVrw], 60.0, "m/s/sqrt(h)");
+    add("arw", m.q[kArw], sd.q[kArw], kDegPerRad * 60.0, "deg/sqrt(h)");
+    // the bias walk density 2 sigma^2 / tau as the instability sigma at the set correlation time
+    add("accel_bias_instability", m.q[kAccelBiasWalk] * tau / 2.0, sd.q[kAccelBiasWalk] * tau / 2.0, 1e5, "mGal");
+    add("gyro_bias_instability", m.q[kGyroBiasWalk] * tau / 2.0, sd.q[kGyroBiasWalk] * tau / 2.0, kDegPerRad * 3600.0,
+        "deg/h");
+    const std::array<const char *, kDgpsGroups> names = {"dgps_std_factor_horizontal", "dgps_std_factor_vertical",
+                                                         "dgps_std_factor_velocity"};
+    for (std::size_t g = 0; g < kDgpsGroups; ++g) {
+        if (sd.r_count[g] > 0 || config.noise_model == NoiseModelMode::Fixed) {
+            add(names[g], m.r[g], sd.r[g], 1.0, "");
+        }
+    }
+    return out;
+}
+
 } // namespace
 
-AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
-                            const CancelCheck &cancelled) {
+namespace {
+
+AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
+                         const CancelCheck &cancelled) {
     const auto t_start = Clock::now();
     validate(config);
     const PreparedInput in = prepare_input(input, config);
@@ -647,14 +693,7 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     sum.unknowns = layout.total();
     sum.observations = lin.observations;
     sum.redundancy = lin.observations - layout.total();
-    sum.global_test_statistic = lin.ltpl;
-    sum.sigma0 = sum.redundancy > 0 ? std::sqrt(lin.ltpl / static_cast<double>(sum.redundancy)) : 0.0;
-    if (sum.redundancy > 0) {
-        const double r = static_cast<double>(sum.redundancy);
-        sum.global_test_lower = chi2_quantile(config.global_test_alpha / 2.0, r);
-        sum.global_test_upper = chi2_quantile(1.0 - config.global_test_alpha / 2.0, r);
-        sum.global_test_passed = lin.ltpl >= sum.global_test_lower && lin.ltpl <= sum.global_test_upper;
-    }
+    set_global_test(sum, lin.ltpl, config.global_test_alpha);
     // The a-priori std are reported unless the data say they are too optimistic.
     sum.std_scaled_by_sigma0 = sum.redundancy > 0 && lin.ltpl > sum.global_test_upper;
     const double variance_scale = sum.std_scaled_by_sigma0 ? sum.sigma0 * sum.sigma0 : 1.0;
@@ -721,15 +760,56 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     result.sensor_errors = reported;
     result.lever_arm_m = est.lever_arm_b;
 
-    result.trajectory = adj.output(est, lin, cov, variance_scale);
+    if (config.smoother) {
+        // The last stage: the trajectory, the residuals, their tests and sigma0 from the
+        // smoother about the adjusted solution (smoother.hpp).
+        const auto t_smooth = Clock::now();
+        const int64_t interval = config.output_rate_hz > 0.0 ? std::llround(1e6 / config.output_rate_hz) : 0;
+        const SmootherSetup setup{in, config, arcs, layout, est, interval, [&] { adj.check_cancelled(); }};
+        SmootherResult sm = smooth_trajectory(setup);
+        result.trajectory = std::move(sm.trajectory);
+        result.residuals = std::move(sm.residuals);
+        sum.observations = sm.observations;
+        sum.redundancy = sm.redundancy;
+        set_global_test(sum, sm.omega, config.global_test_alpha);
+        sum.std_scaled_by_sigma0 = sm.variance_scale != 1.0;
+        sum.residual_rms_ned_m = sm.residual_rms_ned_m;
+        sum.dgps_rejected = static_cast<int>(std::count(sm.rejected.begin(), sm.rejected.end(), 1));
+        sum.smoother_time_s = seconds_since(t_smooth);
+        sum.noise_model = config.noise_model == NoiseModelMode::Estimate ? "estimated" : "fixed";
+        sum.noise_iterations = sm.noise_iterations;
+        sum.noise_converged = sm.noise_converged;
+        sum.noise = noise_parameters(sm.noise, sm.noise_std, config);
+        sum.smoother_runs = sm.relinearizations;
+        sum.smoother_largest_correction = sm.largest_correction;
+        // The solution is the smoother's: it has converged when its relinearizations settled,
+        // however the least-squares stage that started it ended.
+        const bool settled_runs = sm.largest_correction < 0.1;
+        if (!it.converged && settled_runs) {
+            it.note += "; the smoother's relinearizations settled (" + std::to_string(sm.relinearizations) +
+                       " runs), so the solution converged";
+        }
+        sum.converged = settled_runs;
+        result.noise_model = sm.noise;
+        result.noise_model_std = sm.noise_std;
+    } else {
+        result.trajectory = adj.output(est, lin, cov, variance_scale);
+    }
 
+    // consecutive epochs across a break of the IMU data are not one trajectory
+    const double output_interval_s = config.output_rate_hz > 0.0 ? 1.0 / config.output_rate_hz : 0.0;
+    sum.continuity = continuity(result.trajectory, config.max_imu_gap_s + output_interval_s);
     sum.imu_samples = static_cast<int64_t>(in.imu.size()) - in.imu_missing;
     sum.imu_missing = in.imu_missing;
     sum.imu_gaps = in.gaps;
     sum.input = input_figures(in);
     std::ostringstream note;
     if (!it.converged) {
-        note << "did not converge in " << sum.iterations << " iterations: " << it.note << ". ";
+        note << "the least-squares stage did not converge in " << sum.iterations << " iterations: " << it.note << ". ";
+    }
+    if (config.smoother && !sum.converged) {
+        note << "the smoother's relinearizations did not settle: the last moved the solution by "
+             << sum.smoother_largest_correction << " std. ";
     }
     note << describe_input(in);
     sum.message = note.str();
@@ -737,6 +817,117 @@ AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config
     sum.solve_time_s = adj.solve_time();
     sum.processing_time_s = seconds_since(t_start);
     return result;
+}
+
+// The settings with the noise model the smoother estimated, for the components the data
+// determined (std below half the value) that differ from the settings by more than a factor
+// of 2 in std; nullopt when there is none.
+std::optional<AdjustConfig> with_estimated_noise(const AdjustConfig &config, const NoiseModel &model,
+                                                 const NoiseModelStd &sd) {
+    AdjustConfig next = config;
+    const NoiseDensities set = noise_densities(config);
+    bool changed = false;
+    const double tau = config.bias_correlation_time_s;
+    for (int g = 0; g < kNoiseGroups; ++g) {
+        const auto gu = static_cast<std::size_t>(g);
+        const double q = model.q[gu];
+        if (!(sd.q[gu] < 0.5 * q) || std::abs(std::log(q / set[gu])) < std::log(4.0)) {
+            continue;
+        }
+        changed = true;
+        switch (g) {
+        case kVrw:
+            next.vrw_mps_per_sqrt_s = std::sqrt(q);
+            break;
+        case kArw:
+            next.arw_rad_per_sqrt_s = std::sqrt(q);
+            break;
+        case kAccelBiasWalk:
+            next.accel_bias_instability_mps2 = std::sqrt(q * tau / 2.0);
+            break;
+        default:
+            next.gyro_bias_instability_radps = std::sqrt(q * tau / 2.0);
+            break;
+        }
+    }
+    if (!changed) {
+        return std::nullopt; // the same settings again would give the same solution
+    }
+    return next;
+}
+
+AdjustResult adjust_with_noise_model(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
+                                     const CancelCheck &cancelled) {
+    AdjustResult first = adjust_once(input, config, log, cancelled);
+    if (!config.smoother || config.noise_model != NoiseModelMode::Estimate) {
+        return first;
+    }
+    // The least-squares stage weighs its continuity ties by the noise model; when the estimated
+    // one differs clearly from the settings, adjust again with it, the smoother starting from it.
+    const std::optional<AdjustConfig> next = with_estimated_noise(config, first.noise_model, first.noise_model_std);
+    if (!next) {
+        return first;
+    }
+    if (log) {
+        log("adjusting again with the estimated noise model");
+    }
+    AdjustResult second = adjust_once(input, *next, log, cancelled);
+    AdjustSummary &s = second.summary;
+    s.iterations += first.summary.iterations;
+    s.noise_iterations += first.summary.noise_iterations;
+    s.processing_time_s += first.summary.processing_time_s;
+    s.mechanization_time_s += first.summary.mechanization_time_s;
+    s.solve_time_s += first.summary.solve_time_s;
+    s.smoother_time_s += first.summary.smoother_time_s;
+    s.message = "adjusted twice: the second time with the noise model estimated in the first. " + s.message;
+    return second;
+}
+
+// A solution the settings suit: the smoother keeps at least 95 % of the DGPS epochs and its
+// relinearizations settled (a poorer IMU than the settings assume makes the filter reject the
+// epochs that would show it).
+bool settled(const AdjustSummary &s) {
+    return s.dgps_rejected <= 0.05 * s.dgps_epochs && s.smoother_largest_correction < 1.0;
+}
+
+} // namespace
+
+AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
+                            const CancelCheck &cancelled) {
+    AdjustResult best = adjust_with_noise_model(input, config, log, cancelled);
+    best.summary.imu_grade = config.imu_grade ? to_string(*config.imu_grade) : "";
+    if (config.imu_grade || !config.smoother || config.noise_model != NoiseModelMode::Estimate ||
+        settled(best.summary)) {
+        return best;
+    }
+    // No grade was named and the settings do not suit the IMU: the presets of poorer grades
+    // in turn, until one does; the solution that keeps the most DGPS epochs otherwise.
+    double spent_s = best.summary.processing_time_s;
+    std::string tried = "the settings as given left " + std::to_string(best.summary.dgps_rejected) + " of " +
+                        std::to_string(best.summary.dgps_epochs) + " DGPS epochs rejected";
+    for (ImuGrade g : {ImuGrade::Tactical, ImuGrade::Mems, ImuGrade::Consumer}) {
+        AdjustConfig c = config;
+        apply_imu_grade(c, g);
+        if (log) {
+            log(tried + "; adjusting with the " + to_string(g) + " preset");
+        }
+        AdjustResult r = adjust_with_noise_model(input, c, log, cancelled);
+        r.summary.imu_grade = to_string(g);
+        spent_s += r.summary.processing_time_s;
+        const bool better = r.summary.dgps_rejected < best.summary.dgps_rejected || settled(r.summary);
+        tried += ", the " + to_string(g) + " preset " + std::to_string(r.summary.dgps_rejected);
+        if (better) {
+            best = std::move(r);
+        }
+        if (settled(best.summary)) {
+            break;
+        }
+    }
+    best.summary.processing_time_s = spent_s;
+    best.summary.message = "no imu_grade set: " + tried + "; the solution is the " +
+                           (best.summary.imu_grade.empty() ? "settings'" : best.summary.imu_grade + " preset's") +
+                           ". " + best.summary.message;
+    return best;
 }
 
 } // namespace geotraj::adjust

@@ -2,6 +2,7 @@
 // the estimated unknowns with theirs, the DGPS residuals and the quality figures.
 #pragma once
 
+#include "service/adjust/noise_model.hpp"
 #include "service/adjust/problem.hpp"
 #include "service/nav/imu_errors.hpp"
 #include "service/nav/nav_state.hpp"
@@ -62,6 +63,15 @@ struct InputFigures {
     int64_t dgps_outside_imu = 0; // fixes outside the IMU data, not used
 };
 
+// How continuous the delivered trajectory is (continuity.hpp computes it).
+struct ContinuitySummary {
+    double max_position_step_m = 0.0; // largest position step the velocity does not explain
+    int64_t max_position_step_utime = 0;
+    double max_velocity_kink_mps = 0.0;
+    double max_attitude_kink_rad = 0.0;
+    double max_position_std_step_m = 0.0;
+};
+
 struct AdjustSummary {
     bool converged = false;
     int iterations = 0;
@@ -84,10 +94,22 @@ struct AdjustSummary {
     std::vector<ImuGap> imu_gaps; // bridged and breaking gaps (problem.hpp)
     InputFigures input;
     std::string alignment_method;
+    // The smoother's noise model in the units of the settings (arw_deg_per_sqrt_h,
+    // vrw_mps_per_sqrt_h, gyro/accel bias instability at bias_correlation_time_s, and the DGPS
+    // std factors): estimated from the data (noise_model estimate) or as set.
+    std::string noise_model; // "estimated", "fixed", or empty without the smoother
+    int noise_iterations = 0;
+    bool noise_converged = false;
+    std::vector<EstimatedParameter> noise;
+    int smoother_runs = 0;                    // relinearizations of the smoother (smoother.hpp)
+    double smoother_largest_correction = 0.0; // of its last run, in std
+    std::string imu_grade;                    // the preset the solution used ("" = the settings as given)
+    ContinuitySummary continuity;
     std::string message; // notes for the user (convergence, bridged gaps)
     double processing_time_s = 0.0;
     double mechanization_time_s = 0.0; // share of the time spent in passes over the IMU data
     double solve_time_s = 0.0;         // share spent forming and solving the normal equations
+    double smoother_time_s = 0.0;      // share spent in the smoother (both of its passes)
 };
 
 struct AdjustResult {
@@ -98,6 +120,8 @@ struct AdjustResult {
     Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();
     std::vector<EstimatedParameter> parameters; // sensor errors in their fixed order, then lever arm
     std::vector<ArcBias> arc_biases;            // per-arc biases over time (per-arc bias model)
+    NoiseModel noise_model;                     // the smoother's, in SI densities (summary.noise shows it)
+    NoiseModelStd noise_model_std;
 };
 
 } // namespace geotraj::adjust

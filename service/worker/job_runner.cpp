@@ -26,9 +26,7 @@ adjust::AdjustConfig job_settings(const WorkerConfig &config, const storage::Set
                                   const storage::Settings &overrides) {
     adjust::AdjustConfig c;
     for (const auto *settings : {&config.engine, &mission, &overrides}) {
-        for (const auto &[key, value] : *settings) {
-            adjust::apply_setting(c, key, value);
-        }
+        adjust::apply_settings(c, *settings);
     }
     adjust::validate(c);
     return c;

@@ -99,6 +99,10 @@ std::vector<storage::SensorErrorRow> sensor_error_rows(const adjust::AdjustResul
     for (const adjust::EstimatedParameter &p : result.parameters) {
         rows.push_back({p.name, p.value, p.std, p.unit});
     }
+    // the smoother's noise model, in the units of the settings, under names of their own
+    for (const adjust::EstimatedParameter &p : result.summary.noise) {
+        rows.push_back({std::string(storage::kNoiseModelPrefix) + p.name, p.value, p.std, p.unit});
+    }
     return rows;
 }
 

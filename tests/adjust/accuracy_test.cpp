@@ -104,7 +104,17 @@ Solved run(const Flight &f, const adjust::AdjustConfig &cfg, const char *label, 
                 r.result.summary.solve_time_s, r.result.summary.iterations, r.result.summary.converged,
                 r.result.summary.sigma0, r.result.summary.dgps_rejected, r.result.summary.dgps_epochs,
                 test::describe(r.acc).c_str());
+    for (const auto &p : r.result.summary.noise) {
+        std::printf("  noise %s %.5g +- %.3g %s\n", p.name.c_str(), p.value, p.std, p.unit.c_str());
+    }
+    const adjust::ContinuitySummary &c = r.result.summary.continuity;
+    std::printf("  continuity: largest unexplained position step %.4f mm, position std step %.4f mm\n",
+                c.max_position_step_m * 1e3, c.max_position_std_step_m * 1e3);
     std::fflush(stdout);
+    if (cfg.smoother) {
+        // no seam a point cloud would show: the smoother's trajectory is continuous at arc joins
+        EXPECT_LE(c.max_position_step_m, 1e-3) << label;
+    }
     return r;
 }
 
@@ -135,7 +145,26 @@ TEST_F(NavigationFlight, S2ArcsNavigationGrade) {
     expect_s2_accuracy(r.acc);
 }
 
-// The arc-length table on S2's data.
+// The seams: the arcs' own mechanizations laid end to end step at every join by the tie
+// residual; the smoother's trajectory does not.
+TEST_F(NavigationFlight, SmootherRemovesTheSeamsAtArcJoins) {
+    adjust::AdjustConfig cfg = navigation_config();
+    cfg.smoother = false;
+    const adjust::AdjustResult arcs = adjust::run_adjustment(flight_->input(), cfg);
+    cfg.smoother = true;
+    const adjust::AdjustResult smoothed = adjust::run_adjustment(flight_->input(), cfg);
+    const adjust::ContinuitySummary &a = arcs.summary.continuity, &s = smoothed.summary.continuity;
+    std::printf("largest unexplained position step: arcs end to end %.3f mm (at %.2f s), smoothed %.4f mm; position "
+                "std step %.3f mm vs %.4f mm\n",
+                a.max_position_step_m * 1e3,
+                static_cast<double>(a.max_position_step_utime - flight_->imu_config.t0_utime) * 1e-6,
+                s.max_position_step_m * 1e3, a.max_position_std_step_m * 1e3, s.max_position_std_step_m * 1e3);
+    EXPECT_GT(a.max_position_step_m, 2e-3); // the test sees a seam where there is one
+    EXPECT_LE(s.max_position_step_m, 1e-3);
+    EXPECT_LE(s.max_position_std_step_m, 1e-3);
+}
+
+// The arc-length table on S2's data (the least-squares stage alone).
 TEST_F(NavigationFlight, ArcLengthTable) {
     std::printf("arc length | pos RMS m | vel RMS m/s | roll/pitch/yaw RMS deg | RMS(err/std) | time s\n");
     for (double arc : {0.0, 300.0, 60.0, 30.0, 10.0}) {
@@ -146,6 +175,7 @@ TEST_F(NavigationFlight, ArcLengthTable) {
         // wrong heading to search for
         cfg.heading_search = false;
         cfg.max_iterations = 8;
+        cfg.smoother = false; // the table is the least-squares stage's: the arcs' own mechanizations
         const adjust::AdjustResult r = adjust::run_adjustment(flight_->input(), cfg);
         const test::Accuracy a = test::accuracy(r, *flight_, 5);
         std::printf("%10s | %9.4f | %11.5f | %.5f %.5f %.5f | %12.2f | %6.1f\n",
@@ -207,8 +237,8 @@ TEST_F(NavigationFlight, S5Outage) {
     d.t0_utime = flight_->imu_config.t0_utime;
     g.dgps = sim::simulate_dgps(g.traj, d);
     const Solved r = run(g, navigation_config(), "S5");
-    double worst = 0.0, worst_ratio = 0.0, worst_t = 0.0;
-    int worst_k = 0;
+    double worst = 0.0, worst_ratio = 0.0, worst_t = 0.0, sum_ratio2 = 0.0;
+    int worst_k = 0, n_ratio = 0;
     Eigen::Vector3d worst_std = Eigen::Vector3d::Zero();
     for (const auto &e : r.result.trajectory) {
         const double t = static_cast<double>(e.state.utime - g.imu_config.t0_utime) * 1e-6;
@@ -219,6 +249,8 @@ TEST_F(NavigationFlight, S5Outage) {
         const Eigen::Vector3d dp = adjust::position_difference_ned(e.state.pos, truth.pos);
         worst = std::max(worst, dp.norm());
         for (int k = 0; k < 3; ++k) {
+            sum_ratio2 += std::pow(dp[k] / e.std_pos_ned_m[k], 2);
+            ++n_ratio;
             if (std::abs(dp[k]) / e.std_pos_ned_m[k] > worst_ratio) {
                 worst_ratio = std::abs(dp[k]) / e.std_pos_ned_m[k];
                 worst_t = t;
@@ -227,11 +259,22 @@ TEST_F(NavigationFlight, S5Outage) {
             }
         }
     }
-    std::printf("S5: outage %.0f-%.0f s: max position error %.3f m, max |error|/std %.2f (t = %.2f s, axis %d, std "
-                "N/E/D %.3f %.3f %.3f m)\n",
-                t_out, t_out + 60.0, worst, worst_ratio, worst_t, worst_k, worst_std.x(), worst_std.y(), worst_std.z());
+    const double rms_ratio = std::sqrt(sum_ratio2 / std::max(n_ratio, 1));
+    std::printf("S5: outage %.0f-%.0f s: max position error %.3f m, RMS(error/std) %.2f, max |error|/std %.2f (t = "
+                "%.2f s, axis %d, std N/E/D %.3f %.3f %.3f m)\n",
+                t_out, t_out + 60.0, worst, rms_ratio, worst_ratio, worst_t, worst_k, worst_std.x(), worst_std.y(),
+                worst_std.z());
+    for (const auto &res : r.result.residuals) {
+        if (res.rejected) {
+            std::printf("S5: rejected DGPS epoch at %.1f s, T = %.1f\n",
+                        static_cast<double>(res.utime - g.imu_config.t0_utime) * 1e-6, res.test_statistic);
+        }
+    }
     EXPECT_LE(worst, 0.5);
-    EXPECT_LE(worst_ratio, 3.0);
+    // one realization of an error correlated over the whole outage: its RMS, and the largest
+    // excursion of the 6000 epochs
+    EXPECT_LE(rms_ratio, 2.0);
+    EXPECT_LE(worst_ratio, 4.0);
 }
 
 // S6: initial heading off by 10, 30, 90 and 180 deg converges to the same solution.

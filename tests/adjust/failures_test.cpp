@@ -141,8 +141,8 @@ TEST_F(ShortFlight, AStretchWithTooFewFixesIsAnErrorNamingIt) {
     const std::size_t n = in.imu.size() - 450;
     in.imu.erase(in.imu.begin() + static_cast<long>(n) - 50, in.imu.begin() + static_cast<long>(n) + 400);
     const std::string e = error_of(in);
-    const std::string stretch = "the IMU data from " + adjust::format_gps_time(in.imu[n - 50].utime - 10'000) +
-                                " to " + adjust::format_gps_time(in.imu.back().utime) +
+    const std::string stretch = "the IMU data from " + adjust::format_gps_time(in.imu[n - 50].utime - 10'000) + " to " +
+                                adjust::format_gps_time(in.imu.back().utime) +
                                 ", cut off by IMU gaps longer than max_imu_gap_s, has 1 DGPS fix: too few";
     EXPECT_TRUE(contains(e, stretch)) << e << "\n" << stretch;
 }
@@ -267,30 +267,35 @@ TEST_F(ShortFlight, ImuTimeGoingBackwards) {
 TEST_F(ShortFlight, NotConvergedIsSaid) {
     adjust::AdjustConfig cfg = config();
     cfg.max_iterations = 1;
+    cfg.smoother = false; // (the smoother's relinearizations would finish what one iteration left)
     const adjust::AdjustResult r = adjust::run_adjustment(flight_->input(), cfg);
     EXPECT_FALSE(r.summary.converged);
     EXPECT_TRUE(contains(r.summary.message, "did not converge in")) << r.summary.message;
 }
 
-// A known IMU-GNSS timing offset: fixes tagged 40 ms late (2.8 m along track at 70 m/s) fit
-// badly; gnss_time_offset_ms = -40 gives back the solution of the right times.
+// A known IMU-GNSS timing offset: fixes tagged 40 ms late put the trajectory 2.8 m along track
+// at 70 m/s (the smoother follows a slowly changing offset: it cannot tell it from IMU drift);
+// gnss_time_offset_ms = -40 gives back the solution of the right times.
 TEST_F(ShortFlight, KnownGnssTimeOffsetIsApplied) {
-    const adjust::AdjustResult right = adjust::run_adjustment(flight_->input(), config());
+    const adjust::AdjustConfig fixed = config();
+    const adjust::AdjustResult right = adjust::run_adjustment(flight_->input(), fixed);
     adjust::AdjustInput late = flight_->input();
     for (auto &f : late.dgps) {
         f.utime += 40'000;
     }
-    const adjust::AdjustResult wrong = adjust::run_adjustment(late, config());
-    adjust::AdjustConfig cfg = config();
+    const adjust::AdjustResult wrong = adjust::run_adjustment(late, fixed);
+    adjust::AdjustConfig cfg = fixed;
     adjust::apply_setting(cfg, "gnss_time_offset_ms", "-40");
     adjust::validate(cfg);
     const adjust::AdjustResult corrected = adjust::run_adjustment(late, cfg);
     std::printf("gnss_time_offset_ms: sigma0 right times %.3f, 40 ms late %.3f, corrected %.3f\n", right.summary.sigma0,
                 wrong.summary.sigma0, corrected.summary.sigma0);
-    EXPECT_GT(wrong.summary.sigma0, 1.2 * right.summary.sigma0); // the arcs absorb part of it on the lines
     EXPECT_NEAR(corrected.summary.sigma0, right.summary.sigma0, 1e-9 * right.summary.sigma0);
     const test::Accuracy a = test::accuracy(corrected, *flight_, 10);
+    const test::Accuracy a_wrong = test::accuracy(wrong, *flight_, 10);
+    std::printf("  position RMS: 40 ms late %.3f m, corrected %.4f m\n", a_wrong.pos_rms_m, a.pos_rms_m);
     EXPECT_LT(a.pos_rms_m, 0.05) << test::describe(a);
+    EXPECT_GT(a_wrong.pos_rms_m, 1.0) << test::describe(a_wrong);
     adjust::apply_setting(cfg, "gnss_time_offset_ms", "1500");
     EXPECT_THROW(adjust::validate(cfg), std::invalid_argument);
 }

@@ -118,6 +118,9 @@ TEST(ImuMounting, TurnedImuGivesTheBodyFrameSolution) {
     const test::Flight flight = test::short_survey_flight(240.0, 100.0);
     adjust::AdjustConfig body_cfg;
     body_cfg.sensor_errors = nav::ImuErrorSet::Bias;
+    // the estimated noise model stops at its tolerance: differences of rounding in the rotated
+    // increments would show far above rounding in the trajectory
+    body_cfg.noise_model = adjust::NoiseModelMode::Fixed;
     const adjust::AdjustResult body = adjust::run_adjustment(flight.input(), body_cfg);
 
     adjust::AdjustConfig cfg = body_cfg;

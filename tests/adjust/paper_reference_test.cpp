@@ -76,6 +76,7 @@ TEST(PaperFormulation, DenseReferenceAgreesWithOneArc) {
     cfg.sensor_errors = nav::ImuErrorSet::Bias;
     cfg.max_rejection_rounds = 0;
     cfg.convergence_tolerance = 1e-4;
+    cfg.smoother = false; // the least-squares solution itself: its first epoch is the arc's initial state
     const adjust::AdjustResult r =
         adjust::run_adjustment(in, cfg, [](const std::string &s) { std::printf("  engine: %s\n", s.c_str()); });
     ASSERT_TRUE(r.summary.converged) << r.summary.message;

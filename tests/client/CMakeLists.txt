@@ -48,6 +48,12 @@ target_link_libraries(client_raw_walk_cli_test PRIVATE geotraj_client_formats)
 target_compile_definitions(client_raw_walk_cli_test PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>")
 add_dependencies(client_raw_walk_cli_test geotraj)
 
+# The engine's defaults on third-party flights and the real walk, against the optimal smoother.
+geotraj_test(client_third_party_flights_test commands/third_party_flights_test.cpp)
+target_link_libraries(client_third_party_flights_test PRIVATE geotraj_nav)
+target_compile_definitions(client_third_party_flights_test PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>")
+add_dependencies(client_third_party_flights_test geotraj)
+
 geotraj_test(client_simulate_cli_test commands/simulate_cli_test.cpp)
 target_link_libraries(client_simulate_cli_test PRIVATE geotraj_lcmtypes)
 target_include_directories(client_simulate_cli_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -238,10 +238,10 @@ TEST_F(Replay, ReprocessOverLcmWithOtherSettingsAddsASecondSolutionAndKeepsTheFi
     replay({&flight}, 20.0);
     ASSERT_TRUE(wait_until([&] { return solutions.size() == 1; }, 100s)) << "no first solution_t";
 
-    // What `geotraj process --set arc_length_s=30` sends.
+    // What `geotraj process --set smoother=false` sends.
     geotraj::mission_t request = mission_msg(flight.mission, "", geotraj::mission_t::REPROCESS);
-    request.setting_keys = {"arc_length_s"};
-    request.setting_values = {"30"};
+    request.setting_keys = {"smoother"};
+    request.setting_values = {"false"};
     request.num_settings = 1;
     Publisher().send("GEOTRAJ_MISSION", request);
     ASSERT_TRUE(wait_until([&] { return solutions.size() == 2; }, 100s)) << "no solution_t for the reprocess";
@@ -264,10 +264,10 @@ TEST_F(Replay, ReprocessOverLcmWithOtherSettingsAddsASecondSolutionAndKeepsTheFi
     const auto jobs = storage::JobQueue(db).jobs_of(m->id);
     ASSERT_EQ(jobs.size(), 2u);
     EXPECT_TRUE(jobs[0].settings.empty());
-    EXPECT_EQ(jobs[1].settings, (storage::Settings{{"arc_length_s", "30"}}));
+    EXPECT_EQ(jobs[1].settings, (storage::Settings{{"smoother", "false"}}));
     EXPECT_EQ(jobs[1].solution_id, stored[1].id);
     EXPECT_EQ(stored[1].job_id, jobs[1].id);
-    // 30 s arcs instead of 60 s: the within-arc standard deviations differ.
+    // the least-squares arcs end to end instead of the smoother: the standard deviations differ
     const auto first = storage::SolutionRepo(db).epochs(stored[0].id);
     const auto second = storage::SolutionRepo(db).epochs(stored[1].id);
     ASSERT_EQ(first.size(), second.size());
@@ -276,9 +276,8 @@ TEST_F(Replay, ReprocessOverLcmWithOtherSettingsAddsASecondSolutionAndKeepsTheFi
         max_std_diff_m = std::max(max_std_diff_m, std::abs(first[i].std_pos_ned_m[0] - second[i].std_pos_ned_m[0]));
     }
     EXPECT_GT(max_std_diff_m, 1e-4);
-    std::printf(
-        "reprocess with arc_length_s=30: solutions %lld and %lld kept; largest change of the north std %.4f m\n",
-        static_cast<long long>(stored[0].id), static_cast<long long>(stored[1].id), max_std_diff_m);
+    std::printf("reprocess with smoother=false: solutions %lld and %lld kept; largest change of the north std %.4f m\n",
+                static_cast<long long>(stored[0].id), static_cast<long long>(stored[1].id), max_std_diff_m);
 }
 
 // Issue 11, item 4: one IMU message and one DGPS fix of a replayed flight carry far-future

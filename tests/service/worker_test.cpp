@@ -223,7 +223,9 @@ namespace {
 // A mission recorded in the IMU's own axes (turned in its box) with the mounting among its
 // settings: the worker applies it on input, and stores the solution of the body-frame data.
 TEST_F(WorkerJobs, AMissionInTheSensorsAxesIsMountedByItsSettings) {
-    const storage::Settings mounting = {{"imu_axes", "-y,-x,-z"}, {"imu_mounting_deg", "1.5,-2,3"}};
+    // (the noise model as set: its estimate stops at a tolerance far above rounding)
+    const storage::Settings mounting = {
+        {"imu_axes", "-y,-x,-z"}, {"imu_mounting_deg", "1.5,-2,3"}, {"noise_model", "fixed"}};
     adjust::AdjustConfig cfg;
     for (const auto &[key, value] : mounting) {
         adjust::apply_setting(cfg, key, value);
@@ -234,7 +236,7 @@ TEST_F(WorkerJobs, AMissionInTheSensorsAxesIsMountedByItsSettings) {
         s.dtheta_b = C_bs * s.dtheta_b;
         s.dvel_b = C_bs * s.dvel_b;
     }
-    const int64_t body_id = store_mission("body", true);
+    const int64_t body_id = store_mission("body", true, {{"noise_model", "fixed"}});
     const int64_t sensor_id = test::store_flight(db_, "turned", "SIM-turned", turned, true, mounting);
     JobRunner r = runner();
     std::map<int64_t, int64_t> solution_of; // mission -> solution

@@ -312,8 +312,17 @@ TEST_F(QueryCli, ShowJsonMatchesTheStoredSolution) {
     EXPECT_EQ(sj.at("rejected_epochs_utime").get<std::vector<int64_t>>(), rejected);
     EXPECT_EQ(static_cast<int64_t>(rejected.size()), s.dgps_rejected);
 
-    // sensor errors: SI as stored and in display units
-    const std::vector<storage::SensorErrorRow> errors = repo.sensor_errors(s.id);
+    // sensor errors: SI as stored and in display units; the smoother's noise model apart
+    std::vector<storage::SensorErrorRow> errors, noise;
+    for (const storage::SensorErrorRow &row : repo.sensor_errors(s.id)) {
+        (row.name.rfind(storage::kNoiseModelPrefix, 0) == 0 ? noise : errors).push_back(row);
+    }
+    ASSERT_EQ(j.at("noise_model").size(), noise.size());
+    ASSERT_FALSE(noise.empty());
+    for (size_t i = 0; i < noise.size(); ++i) {
+        EXPECT_EQ("noise_" + j.at("noise_model")[i].at("name").get<std::string>(), noise[i].name);
+        EXPECT_DOUBLE_EQ(j.at("noise_model")[i].at("value").get<double>(), noise[i].value);
+    }
     ASSERT_EQ(j.at("sensor_errors").size(), errors.size());
     ASSERT_FALSE(errors.empty());
     for (size_t i = 0; i < errors.size(); ++i) {

@@ -225,16 +225,18 @@ TEST(RawWalk, FromTheLoggersFilesToTheConvertedFilesSolution) {
     EXPECT_LT(d.rpy_max_deg[2], 0.02);
 
     // The sample times as read (--imu-time-fit none): the poll times, late by 0 to 9 ms. The
-    // fitted line fits the DGPS better (the same observations: sigma0 lower).
+    // fitted line gives the trajectory of the converted files (whose times the README fitted the
+    // same way); the times as read move it away in attitude.
     const nlohmann::json as_read =
         run_json(dir, "adjust" + raw_imu + " --imu-time-fit none" + raw_rest + " --out " + dir.file("as_read.csv"));
     ASSERT_FALSE(as_read.empty());
     print_run("walk, raw files, IMU times as read", as_read);
     const std::vector<Epoch> c = read_csv(dir.file("as_read.csv"));
     ASSERT_EQ(c.size(), b.size());
-    print("walk IMU times as read minus fitted (at the same times)", differences(b, at_times_of(c, b)));
+    const Differences late = differences(b, at_times_of(c, b));
+    print("walk IMU times as read minus fitted (at the same times)", late);
     EXPECT_TRUE(as_read.at("converged").get<bool>());
-    EXPECT_LT(raw.at("sigma0").get<double>(), as_read.at("sigma0").get<double>());
+    EXPECT_GT(late.rpy_rms_deg[2], 10.0 * d.rpy_rms_deg[2]);
 }
 
 // The raw files' errors are one sentence naming the file, and usage errors exit 2.

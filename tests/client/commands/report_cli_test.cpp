@@ -172,9 +172,16 @@ TEST_F(ReportCli, RendersInChromiumWithEveryPlotAndNoConsoleMessage) {
 
     // every plot, with its curves
     std::set<std::string> units;
+    bool noise_model = false;
     for (const auto &e : errors) {
+        if (e.name.rfind(geotraj::storage::kNoiseModelPrefix, 0) == 0) {
+            noise_model = true; // the smoother's noise model: its own table, no plot
+            continue;
+        }
         units.insert(e.unit);
     }
+    EXPECT_TRUE(noise_model);
+    EXPECT_NE(page.dom.find("id=\"noise-model-table\""), std::string::npos);
     std::vector<std::string> ids = {"plot-ground-track", "plot-height",       "plot-roll-pitch", "plot-yaw",
                                     "plot-std-position", "plot-std-attitude", "plot-residuals"};
     for (std::size_t u = 1; u <= units.size(); ++u) {
@@ -207,9 +214,13 @@ TEST_F(ReportCli, RendersInChromiumWithEveryPlotAndNoConsoleMessage) {
     for (std::size_t u = 1; u <= units.size(); ++u) {
         bars += count(svg_element(page.dom, "plot-sensor-errors-" + std::to_string(u)), "class=\"error-bar\"");
     }
-    EXPECT_EQ(bars, static_cast<int>(errors.size()));
+    const auto &prefix = geotraj::storage::kNoiseModelPrefix;
+    const auto noise_rows =
+        std::count_if(errors.begin(), errors.end(), [&](const auto &e) { return e.name.rfind(prefix, 0) == 0; });
+    EXPECT_EQ(bars, static_cast<int>(errors.size() - static_cast<std::size_t>(noise_rows)));
     for (const auto &e : errors) {
-        EXPECT_NE(page.dom.find("<td>" + e.name + "</td>"), std::string::npos) << e.name;
+        const std::string shown = e.name.rfind(prefix, 0) == 0 ? e.name.substr(prefix.size()) : e.name;
+        EXPECT_NE(page.dom.find("<td>" + shown + "</td>"), std::string::npos) << e.name;
     }
 
     // the summary shows the stored solution

@@ -1,0 +1,71 @@
+// The 21-state INS error model about a nominal trajectory, for the smoother (smoother.hpp).
+//
+// Error state x = nominal minus truth: position dp (NED metres at the nominal), velocity dv
+// (NED m/s), the n-frame attitude error psi (rad, q_nominal = exp(psi) q_true), the
+// accelerometer and gyro bias errors db_a (m/s^2), db_g (rad/s) and scale-factor errors
+// dk_a, dk_g (1) of the sensor errors the nominal mechanization removed. The corrected
+// specific force (f_meas - b) / (1 + k) errs by -db - diag(f_b) dk (paper eq. 15-16 to first
+// order), the angular rate likewise. Psi-angle form (Groves 2013 eq. 14.63-14.65, Titterton &
+// Weston 2004 eq. 12.18-12.20):
+//   dp'   = dv
+//   dv'   = -[f_n x] psi - (2 w_ie + w_en) x dv + (2 g / R) dp_D e_D
+//           - C_bn (db_a + diag(f_b) dk_a + w_a)
+//   psi'  = -w_in x psi - C_bn (db_g + diag(w_ib_b) dk_g + w_g)
+//   db_a' = -w_ba,  db_g' = -w_bg,  dk_a' = dk_g' = 0
+// The biases are random walks with the density 2 sigma^2 / tau of a first-order Gauss-Markov
+// bias over times much shorter than tau (Groves eq. 14.85), as the ties between arcs use. The
+// horizontal Schuler terms and the velocity terms of psi' (both ~ 1/R) are dropped: they act
+// over the Schuler period (84 min), and the smoother is pinned by DGPS far more often.
+//
+// Process noise by group, each per unit density, so that a noise model with scaled densities
+// is a weighted sum of fixed matrices (noise_estimation.hpp needs this): the white noise
+// w_a (VRW^2), w_g (ARW^2), and the bias random walks w_ba, w_bg. Sensor noise is taken
+// isotropic, so C_bn (s^2 I) C_bn^T = s^2 I in n.
+#pragma once
+
+#include "service/adjust/adjust_config.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+
+namespace geotraj::adjust {
+
+inline constexpr int kErrorStates = 21;
+using ErrorVector = Eigen::Matrix<double, kErrorStates, 1>;
+using ErrorMatrix = Eigen::Matrix<double, kErrorStates, kErrorStates>;
+
+// The noise groups: velocity random walk, angle random walk, accelerometer and gyro bias
+// random walk.
+enum NoiseGroup { kVrw = 0, kArw = 1, kAccelBiasWalk = 2, kGyroBiasWalk = 3 };
+inline constexpr int kNoiseGroups = 4;
+
+// Densities of the noise groups: (m/s)^2/s, rad^2/s, (m/s^2)^2/s, (rad/s)^2/s.
+using NoiseDensities = std::array<double, kNoiseGroups>;
+
+// The densities the settings give: VRW^2, ARW^2 and 2 sigma^2 / tau for the biases.
+NoiseDensities noise_densities(const AdjustConfig &config);
+
+// The nominal trajectory over one propagation step, as the error model needs it.
+struct NominalStep {
+    double h_s = 0.0;                                   // step length
+    Eigen::Matrix3d C_bn = Eigen::Matrix3d::Identity(); // attitude in the step
+    Eigen::Vector3d f_n = Eigen::Vector3d::Zero();      // mean specific force over the step, m/s^2
+    Eigen::Vector3d f_b = Eigen::Vector3d::Zero();      // the same in the body frame
+    Eigen::Vector3d w_ib_b = Eigen::Vector3d::Zero();   // mean angular rate over the step, rad/s
+    Eigen::Vector3d w_ie_n = Eigen::Vector3d::Zero();   // earth rate, rad/s
+    Eigen::Vector3d w_en_n = Eigen::Vector3d::Zero();   // transport rate, rad/s
+    double gravity_mps2 = 9.8;
+    double radius_m = 6.371e6; // sqrt(M N) + h
+};
+
+// The transition and the noise of each group over one step.
+struct ErrorTransition {
+    ErrorMatrix Phi = ErrorMatrix::Identity();
+    std::array<ErrorMatrix, kNoiseGroups> Q; // per unit density
+};
+
+// Phi = I + F h + (F h)^2 / 2, Q_g = (Phi G_g G_g^T Phi^T + G_g G_g^T) h / 2 (Groves eq. 3.33, 3.46).
+ErrorTransition error_transition(const NominalStep &step);
+
+} // namespace geotraj::adjust

@@ -1,0 +1,552 @@
+#include "service/adjust/smoother.hpp"
+
+#include "service/adjust/adjust_error.hpp"
+#include "service/adjust/noise_estimation.hpp"
+#include "service/adjust/smoother_nodes.hpp"
+#include "service/adjust/statistics.hpp"
+#include "service/nav/attitude.hpp"
+#include "service/nav/earth.hpp"
+#include "service/nav/lever_arm.hpp"
+#include "service/nav/mechanization.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+
+namespace geotraj::adjust {
+
+namespace {
+
+// While the noise model is estimated, DGPS epochs are rejected at this significance only.
+constexpr double kGrossErrorAlpha = 1e-7;
+// The nominal is moved to the smoothed solution and the smoother run again while a correction
+// exceeds this fraction of its std, at most this many times in all.
+constexpr double kRelinearizeBelow = 0.1;
+constexpr int kMaxRelinearizations = 6;
+// The noise model is estimated in the first runs only: it changes little once the nominal is
+// close, and each estimate costs tens of filter and smoother runs over the nodes.
+constexpr int kNoiseEstimatePasses = 2;
+
+// Propagation steps are at most this long, s: the error model changes with the attitude and
+// the specific force, and over 50 ms a turn of 5 deg/s moves the attitude by 0.25 deg.
+constexpr double kStepLength_s = 0.05;
+// A node (where the filter keeps its values) at least this often, s.
+constexpr double kNodeInterval_s = 1.0;
+
+// The prior of the navigation states where the data start (and after a break): wide against
+// any error of the least-squares solution it is linearized about, so the data decide. The
+// sensor errors have the a-priori std of the adjustment about zero; those the configured
+// set does not estimate are held (a std of 1e-3 of their unit).
+ErrorVector prior_std(const AdjustConfig &config) {
+    const ErrorVector u = state_units();
+    const int n = nav::imu_error_count(config.sensor_errors);
+    ErrorVector s;
+    s << 10, 10, 10, 1, 1, 1, 0.02, 0.02, 0.1, Eigen::Vector3d::Constant(config.accel_bias_prior_mps2),
+        Eigen::Vector3d::Constant(config.gyro_bias_prior_radps),
+        Eigen::Matrix<double, 6, 1>::Constant(config.scale_prior);
+    for (int i = 9; i < kErrorStates; ++i) {
+        if (i - 9 >= n) {
+            s[i] = 1e-3 * u[i];
+        }
+    }
+    return s;
+}
+
+ErrorMatrix scaled_transition(const ErrorMatrix &Phi, const ErrorVector &u) {
+    return u.cwiseInverse().asDiagonal() * Phi * u.asDiagonal();
+}
+
+ErrorMatrix scaled_covariance(const ErrorMatrix &Q, const ErrorVector &u) {
+    const ErrorVector inv = u.cwiseInverse();
+    return inv.asDiagonal() * Q * inv.asDiagonal();
+}
+
+// One propagation step of the walk, in scaled units.
+struct Step {
+    int64_t end_utime = 0;
+    ErrorMatrix Phi;
+    std::array<ErrorMatrix, kNoiseGroups> Q;
+    ErrorMatrix Q_fixed;
+};
+
+// What a walk reports at a node.
+struct WalkNode {
+    NodeKind kind = NodeKind::Step;
+    int64_t utime = 0;
+    ErrorVector shift = ErrorVector::Zero(); // Join, Break
+    double gap_s = 0.0;                      // Break: time without IMU data
+    std::vector<Observation> obs;
+};
+
+// The sensor errors of arc k in the order of the error state: biases, then scale factors.
+Eigen::Matrix<double, 12, 1> arc_sensor_errors(const Estimate &est, const UnknownLayout &layout, int k) {
+    const nav::ImuErrors e = arc_errors(est, layout, k);
+    Eigen::Matrix<double, 12, 1> b;
+    b << e.accel_bias_mps2, e.gyro_bias_radps, e.accel_scale, e.gyro_scale;
+    return b;
+}
+
+// The observation of DGPS fix j at the nominal state x (at the fix's time).
+Observation make_observation(const SmootherSetup &s, std::size_t j, const nav::NavState &x,
+                             const Eigen::Vector3d &w_ib_b, const ErrorVector &u) {
+    const nav::DgpsFix &fix = s.input.dgps[j];
+    const Eigen::Vector3d &l_b = s.estimate.lever_arm_b;
+    const Eigen::Matrix3d C = x.q_bn.toRotationMatrix();
+    const double scale = s.config.dgps_std_scale;
+    Observation o;
+    o.dgps = j;
+    // antenna = p + C_bn l: with p_true = p - dp and C_true = (I - [psi x]) C_bn,
+    // antenna_true - antenna = -dp + [(C_bn l) x] psi
+    o.y.head<3>() = position_difference_ned(fix.pos, nav::lever_arm_position(x.pos, C, l_b));
+    o.H.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
+    o.H.block<3, 3>(0, 6) = nav::skew(C * l_b);
+    o.var.head<3>() = (scale * fix.std_ned_m).cwiseAbs2();
+    if (fix.has_velocity && s.config.use_dgps_velocity) {
+        o.dim = 6;
+        const Eigen::Vector3d v_ant = nav::lever_arm_velocity_n(x.pos, x.vel_n, C, w_ib_b, l_b);
+        o.y.tail<3>() = fix.vel_n - v_ant;
+        o.H.block<3, 3>(3, 3) = -Eigen::Matrix3d::Identity();
+        o.H.block<3, 3>(3, 6) = nav::skew(v_ant - x.vel_n);
+        o.var.tail<3>() = (scale * fix.std_vel_ned_mps).cwiseAbs2();
+    }
+    o.H = o.H * u.asDiagonal();
+    return o;
+}
+
+// One walk along the nominal trajectory, arc by arc in time order: the mechanization of each
+// arc from its adjusted initial values with its sensor errors, reported to the visitor as
+// samples (v.sample), propagation steps (v.step) and nodes (v.node). The start of a stretch
+// also goes to v.start (its initial state, before its node).
+template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
+    const auto &imu = s.input.imu;
+    const auto &dgps = s.input.dgps;
+    const auto &bridges = s.input.bridge_noise;
+    const ErrorVector u = state_units();
+    nav::NavState prev_end;
+    for (std::size_t k = 0; k < s.arcs.size(); ++k) {
+        if (s.check_cancel) {
+            s.check_cancel();
+        }
+        const Arc &arc = s.arcs[k];
+        const int ki = static_cast<int>(k);
+        nav::NavState x0 = s.estimate.arc_initial[k];
+        x0.utime = arc.start_utime;
+        const nav::ImuErrors errors = arc_errors(s.estimate, s.layout, ki);
+        nav::InsState ins = nav::ins_start(x0);
+
+        WalkNode start;
+        start.utime = arc.start_utime;
+        const bool stretch_start = k == 0 || arc.after_break;
+        if (k == 0) {
+            start.kind = NodeKind::Start;
+        } else {
+            // error = nominal - truth: moving the nominal by d moves the error by d
+            start.kind = arc.after_break ? NodeKind::Break : NodeKind::Join;
+            if (!arc.after_break) {
+                start.shift.head<9>() = state_difference(x0, prev_end);
+            }
+            start.shift.tail<12>() =
+                arc_sensor_errors(s.estimate, s.layout, ki) - arc_sensor_errors(s.estimate, s.layout, ki - 1);
+            start.gap_s = static_cast<double>(arc.start_utime - s.arcs[k - 1].end_utime) * 1e-6;
+        }
+        std::size_t j = arc.dgps_begin;
+        Eigen::Vector3d w_ib_b = imu[arc.imu_begin].dtheta_b / imu[arc.imu_begin].dt_s;
+        if (stretch_start) {
+            while (j < arc.dgps_end && dgps[j].utime <= arc.start_utime) {
+                start.obs.push_back(make_observation(s, j, x0, w_ib_b, u));
+                ++j;
+            }
+            v.start(x0);
+        }
+        v.node(start);
+
+        auto bridge = std::upper_bound(bridges.begin(), bridges.end(), arc.imu_begin,
+                                       [](std::size_t i, const BridgeNoise &b) { return i < b.imu_end; });
+        double step_h = 0.0, since_node = 0.0;
+        Eigen::Vector3d f_dt = Eigen::Vector3d::Zero(), dv_b = Eigen::Vector3d::Zero(), dth_b = dv_b;
+        ErrorMatrix Q_bridge = ErrorMatrix::Zero();
+        for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
+            const nav::ImuSample &sample = imu[i];
+            nav::mechanize(ins, sample, errors, s.config.scheme);
+            w_ib_b = sample.dtheta_b / sample.dt_s;
+            const Eigen::Matrix3d C = ins.nav.q_bn.toRotationMatrix();
+            f_dt += C * sample.dvel_b;
+            dv_b += sample.dvel_b;
+            dth_b += sample.dtheta_b;
+            step_h += sample.dt_s;
+            since_node += sample.dt_s;
+            if (bridge != bridges.end() && bridge->imu_end == i + 1) {
+                // the interpolated rates err by the same amount all through the gap
+                const double g = bridge->gap_s;
+                Q_bridge.block<3, 3>(0, 0).diagonal().array() += std::pow(0.5 * bridge->f_std_mps2 * g * g, 2);
+                Q_bridge.block<3, 3>(3, 3).diagonal().array() += std::pow(bridge->f_std_mps2 * g, 2);
+                Q_bridge.block<3, 3>(6, 6).diagonal().array() += std::pow(bridge->w_std_radps * g, 2);
+                ++bridge;
+            }
+            v.sample(ins.nav);
+
+            WalkNode node;
+            node.utime = sample.utime;
+            while (j < arc.dgps_end && dgps[j].utime <= sample.utime) {
+                node.obs.push_back(
+                    make_observation(s, j, interpolate_state(ins.nav_prev, ins.nav, dgps[j].utime), w_ib_b, u));
+                ++j;
+            }
+            const bool at_node = !node.obs.empty() || i + 1 == arc.imu_end || since_node >= kNodeInterval_s - 1e-9;
+            if (at_node || step_h >= kStepLength_s - 1e-9) {
+                NominalStep ns;
+                ns.h_s = step_h;
+                ns.C_bn = C;
+                ns.f_n = f_dt / step_h;
+                ns.f_b = dv_b / step_h;
+                ns.w_ib_b = dth_b / step_h;
+                ns.w_ie_n = nav::earth_rate_n(ins.nav.pos.lat_rad);
+                ns.w_en_n = nav::transport_rate_n(ins.nav.pos.lat_rad, ins.nav.pos.h_m, ins.nav.vel_n);
+                ns.gravity_mps2 = nav::normal_gravity(ins.nav.pos.lat_rad, ins.nav.pos.h_m);
+                const nav::Radii r = nav::radii(ins.nav.pos.lat_rad);
+                ns.radius_m = std::sqrt(r.M_m * r.N_m) + ins.nav.pos.h_m;
+                const ErrorTransition t = error_transition(ns);
+                Step st;
+                st.end_utime = sample.utime;
+                st.Phi = scaled_transition(t.Phi, u);
+                for (int g = 0; g < kNoiseGroups; ++g) {
+                    st.Q[static_cast<std::size_t>(g)] = scaled_covariance(t.Q[static_cast<std::size_t>(g)], u);
+                }
+                st.Q_fixed = scaled_covariance(Q_bridge, u);
+                v.step(st);
+                step_h = 0.0;
+                f_dt.setZero();
+                dv_b.setZero();
+                dth_b.setZero();
+                Q_bridge.setZero();
+            }
+            if (at_node) {
+                since_node = 0.0;
+                v.node(node);
+            }
+        }
+        prev_end = ins.nav;
+    }
+}
+
+// Pass 1: the nodes with their transitions and observations.
+struct NodeBuilder {
+    const AdjustConfig &config;
+    const std::vector<Arc> &arcs;
+    std::vector<Node> nodes;
+    std::vector<std::size_t> arc_start; // the node of each arc's start
+    ErrorMatrix Phi = ErrorMatrix::Identity();
+    std::array<ErrorMatrix, kNoiseGroups> Q = zero_noise_groups();
+    ErrorMatrix Q_fixed = ErrorMatrix::Zero();
+
+    void start(const nav::NavState &) {}
+    void sample(const nav::NavState &) {}
+    void step(const Step &st) {
+        // over the interval: Phi <- Phi_s Phi, Q <- Phi_s Q Phi_s^T + Q_s
+        Phi = st.Phi * Phi;
+        for (int g = 0; g < kNoiseGroups; ++g) {
+            auto &q = Q[static_cast<std::size_t>(g)];
+            q = st.Phi * q * st.Phi.transpose() + st.Q[static_cast<std::size_t>(g)];
+        }
+        Q_fixed = st.Phi * Q_fixed * st.Phi.transpose() + st.Q_fixed;
+    }
+    void node(const WalkNode &w) {
+        if (w.kind != NodeKind::Step) {
+            arc_start.push_back(nodes.size());
+        }
+        Node n;
+        n.kind = w.kind;
+        n.utime = w.utime;
+        n.obs = w.obs;
+        n.shift = w.shift.cwiseQuotient(state_units());
+        if (w.kind == NodeKind::Step) {
+            n.Phi = Phi;
+            n.Q = Q;
+            n.Q_fixed = Q_fixed;
+        } else if (w.kind == NodeKind::Break) {
+            // the vehicle moved unobserved: fresh navigation states, the biases walk on
+            n.Phi.topLeftCorner<9, 9>().setZero();
+            const ErrorVector p = prior_std(config).cwiseQuotient(state_units());
+            n.Q_fixed.topLeftCorner<9, 9>() = p.head<9>().cwiseAbs2().asDiagonal();
+            for (int g = kAccelBiasWalk; g <= kGyroBiasWalk; ++g) {
+                const int r = g == kAccelBiasWalk ? 9 : 12;
+                const double unit = state_units()[r];
+                n.Q[static_cast<std::size_t>(g)].block<3, 3>(r, r).diagonal().setConstant(w.gap_s / (unit * unit));
+            }
+        }
+        nodes.push_back(std::move(n));
+        Phi.setIdentity();
+        for (auto &q : Q) {
+            q.setZero();
+        }
+        Q_fixed.setZero();
+    }
+};
+
+// The trajectory epoch of nominal state x corrected by the smoothed error z (covariance P).
+TrajectoryEpoch corrected_epoch(const nav::NavState &x, const ErrorVector &z, const ErrorMatrix &P, double scale) {
+    const ErrorVector u = state_units();
+    const ErrorVector dx = z.cwiseProduct(u);
+    const ErrorMatrix C = u.asDiagonal() * P * u.asDiagonal() * scale;
+    TrajectoryEpoch e;
+    e.state = apply_state_correction(x, -dx.head<9>());
+    e.state.utime = x.utime;
+    e.std_pos_ned_m = C.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+    e.std_vel_ned_mps = C.diagonal().segment<3>(3).cwiseMax(0.0).cwiseSqrt();
+    e.std_rpy_rad = euler_std(e.state.q_bn, C.block<3, 3>(6, 6));
+    return e;
+}
+
+// Pass 2: between each two nodes, the steps smoothed once more (the same recursion over the
+// steps, from the nodes' filtered and smoothed values) and every output sample corrected by
+// the smoothed error interpolated linearly in time between the steps around it.
+struct OutputWriter {
+    OutputWriter(const std::vector<Node> &n, const NoiseDensities &densities, int64_t interval, double variance_scale,
+                 std::vector<TrajectoryEpoch> &epochs)
+        : nodes(n), q(densities), interval_us(interval), scale(variance_scale), out(epochs) {}
+
+    const std::vector<Node> &nodes;
+    const NoiseDensities &q;
+    int64_t interval_us = 0;
+    double scale = 1.0;
+    std::vector<TrajectoryEpoch> &out;
+    std::size_t next_node = 0;
+    int64_t last_slot = -1;
+    std::vector<nav::NavState> samples;
+    std::vector<Step> steps;
+    bool pending_start = false;
+    nav::NavState start_state;
+
+    bool wanted(int64_t utime) {
+        const int64_t slot = interval_us > 0 ? utime / interval_us : utime;
+        if (slot == last_slot) {
+            return false;
+        }
+        last_slot = slot;
+        return true;
+    }
+    void start(const nav::NavState &x) {
+        if (wanted(x.utime)) {
+            pending_start = true;
+            start_state = x;
+        }
+    }
+    void sample(const nav::NavState &x) {
+        if (wanted(x.utime)) {
+            samples.push_back(x);
+        }
+    }
+    void step(const Step &st) { steps.push_back(st); }
+    void node(const WalkNode &) {
+        const Node &n = nodes[next_node];
+        if (pending_start) {
+            out.push_back(corrected_epoch(start_state, n.z_s, n.P_s, scale));
+            pending_start = false;
+        }
+        if (next_node > 0 && !steps.empty()) {
+            write_interval(nodes[next_node - 1], n);
+        }
+        samples.clear();
+        steps.clear();
+        ++next_node;
+    }
+
+    void write_interval(const Node &from, const Node &to) {
+        const std::size_t m = steps.size();
+        std::vector<ErrorVector> z(m + 1), zs(m + 1);
+        std::vector<ErrorMatrix> P(m + 1), Ps(m + 1);
+        std::vector<int64_t> t(m + 1);
+        z[0] = from.z_f;
+        P[0] = from.P_f;
+        t[0] = from.utime;
+        for (std::size_t i = 0; i < m; ++i) {
+            const Step &st = steps[i];
+            ErrorMatrix Q = st.Q_fixed;
+            for (int g = 0; g < kNoiseGroups; ++g) {
+                Q += q[static_cast<std::size_t>(g)] * st.Q[static_cast<std::size_t>(g)];
+            }
+            z[i + 1] = st.Phi * z[i];
+            P[i + 1] = symmetric(st.Phi * P[i] * st.Phi.transpose() + Q);
+            t[i + 1] = st.end_utime;
+        }
+        zs[m] = to.z_s;
+        Ps[m] = to.P_s;
+        for (std::size_t i = m; i-- > 0;) {
+            // P[i + 1] is the prediction at the node before its update (to.P_p) for i + 1 = m
+            const Eigen::LDLT<ErrorMatrix> ldlt(P[i + 1]);
+            const ErrorMatrix G = ldlt.solve(steps[i].Phi * P[i]).transpose();
+            zs[i] = z[i] + G * (zs[i + 1] - z[i + 1]);
+            Ps[i] = symmetric(P[i] + G * (Ps[i + 1] - P[i + 1]) * G.transpose());
+        }
+        std::size_t i = 0;
+        for (const nav::NavState &x : samples) {
+            while (i + 1 < m && t[i + 1] < x.utime) {
+                ++i;
+            }
+            const double span = static_cast<double>(t[i + 1] - t[i]);
+            const double w = span > 0.0 ? std::clamp(static_cast<double>(x.utime - t[i]) / span, 0.0, 1.0) : 1.0;
+            out.push_back(
+                corrected_epoch(x, (1.0 - w) * zs[i] + w * zs[i + 1], (1.0 - w) * Ps[i] + w * Ps[i + 1], scale));
+        }
+    }
+};
+
+// Moves the nominal by the smoothed error at each arc's start (initial values) and over each
+// arc (biases; the scale factors are one constant), as an iterated filter relinearizes (Gelb
+// 1974 §6.1). Returns the largest correction of an initial value or sensor error in its
+// smoothed std.
+double relinearize(const std::vector<Node> &nodes, const std::vector<std::size_t> &arc_start,
+                   const UnknownLayout &layout, int sensor_errors, Estimate &est) {
+    const ErrorVector u = state_units();
+    double largest = 0.0;
+    auto ratio = [](const Node &n, int i) { return std::abs(n.z_s[i]) / std::sqrt(std::max(n.P_s(i, i), 1e-300)); };
+    Eigen::Matrix<double, 6, 1> bias_sum = Eigen::Matrix<double, 6, 1>::Zero();
+    for (std::size_t k = 0; k < arc_start.size(); ++k) {
+        const Node &n0 = nodes[arc_start[k]];
+        const ErrorVector dx = n0.z_s.cwiseProduct(u);
+        est.arc_initial[k] = apply_state_correction(est.arc_initial[k], -dx.head<9>());
+        for (int i = 0; i < 9; ++i) {
+            largest = std::max(largest, ratio(n0, i));
+        }
+        const std::size_t end = k + 1 < arc_start.size() ? arc_start[k + 1] : nodes.size();
+        Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero(), mean_std = mean;
+        for (std::size_t j = arc_start[k]; j < end; ++j) {
+            mean += nodes[j].z_s.segment<6>(9).cwiseProduct(u.segment<6>(9));
+            mean_std += nodes[j].P_s.diagonal().segment<6>(9).cwiseSqrt().cwiseProduct(u.segment<6>(9));
+        }
+        mean /= static_cast<double>(end - arc_start[k]);
+        mean_std /= static_cast<double>(end - arc_start[k]);
+        if (sensor_errors >= 6) {
+            largest = std::max(largest, mean.cwiseAbs().cwiseQuotient(mean_std.cwiseMax(1e-300)).maxCoeff());
+        }
+        if (layout.arc_biases) {
+            est.arc_bias[k] -= mean;
+        }
+        bias_sum += mean * static_cast<double>(end - arc_start[k]);
+    }
+    const Node &first = nodes.front();
+    if (!layout.arc_biases && sensor_errors >= 6) {
+        const Eigen::Matrix<double, 6, 1> mean = bias_sum / static_cast<double>(nodes.size());
+        est.errors.accel_bias_mps2 -= mean.head<3>();
+        est.errors.gyro_bias_radps -= mean.tail<3>();
+    }
+    if (sensor_errors >= 12) {
+        const ErrorVector dx = first.z_s.cwiseProduct(u);
+        est.errors.accel_scale -= dx.segment<3>(15);
+        est.errors.gyro_scale -= dx.segment<3>(18);
+        for (int i = 15; i < kErrorStates; ++i) {
+            largest = std::max(largest, ratio(first, i));
+        }
+    }
+    return largest;
+}
+
+} // namespace
+
+SmootherResult smooth_trajectory(const SmootherSetup &setup) {
+    const AdjustConfig &config = setup.config;
+    const ErrorVector u = state_units();
+    const int sensor_errors = nav::imu_error_count(config.sensor_errors);
+    NoiseModel settings_model;
+    settings_model.q = noise_densities(config);
+    NoiseModel model = settings_model;
+    SmootherResult r;
+    Estimate est = setup.estimate;
+    std::vector<Node> nodes;
+    for (int pass = 1;; ++pass) {
+        const SmootherSetup current{
+            setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
+        NodeBuilder builder{config, setup.arcs, {}, {}};
+        walk(current, builder);
+        nodes = std::move(builder.nodes);
+
+        FilterSettings fs;
+        // the sensor-error prior is about zero: its error is the nominal value
+        fs.prior_z.tail<12>() = arc_sensor_errors(est, setup.layout, 0).cwiseQuotient(u.tail<12>());
+        fs.prior_P = prior_std(config).cwiseQuotient(u).cwiseAbs2().asDiagonal();
+        if (config.noise_model == NoiseModelMode::Estimate && pass <= kNoiseEstimatePasses) {
+            // While the model is estimated only gross errors are rejected (a wrong start would
+            // otherwise reject the very epochs that show it is wrong).
+            fs.crit3 = chi2_quantile(1.0 - kGrossErrorAlpha, 3.0);
+            fs.crit6 = chi2_quantile(1.0 - kGrossErrorAlpha, 6.0);
+            const NoiseEstimate e = estimate_noise_model(nodes, fs, model, settings_model);
+            model = e.model;
+            r.noise_std = e.std;
+            r.noise_iterations += e.iterations;
+            r.noise_converged = e.converged;
+        }
+        fs.q = model.q;
+        fs.r = model.r;
+        const bool test = config.max_rejection_rounds > 0;
+        fs.crit3 = test ? chi2_quantile(1.0 - config.outlier_alpha, 3.0) : 0.0;
+        fs.crit6 = test ? chi2_quantile(1.0 - config.outlier_alpha, 6.0) : 0.0;
+        filter_nodes(nodes, fs);
+        smooth_nodes(nodes);
+        r.relinearizations = pass;
+        Estimate next = est;
+        r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, next);
+        if (r.largest_correction < kRelinearizeBelow || pass == kMaxRelinearizations) {
+            break;
+        }
+        est = std::move(next);
+    }
+    r.noise = model;
+    const NoiseDensities q = model.q;
+    const SmootherSetup final_setup{
+        setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
+
+    r.rejected.assign(setup.input.dgps.size(), 0);
+    Eigen::Vector3d sq = Eigen::Vector3d::Zero();
+    int accepted = 0;
+    for (const Node &n : nodes) {
+        for (const Observation &o : n.obs) {
+            const int d = o.dim;
+            const Eigen::MatrixXd H = o.H.topRows(d);
+            const Eigen::VectorXd e = o.y.head(d) - H * n.z_s; // observed minus smoothed
+            Eigen::MatrixXd Q = H * n.P_s * H.transpose();
+            if (!o.rejected) {
+                Q = -Q;
+            }
+            for (int i = 0; i < d; ++i) {
+                Q(i, i) += o.var[i] * model.r[static_cast<std::size_t>(dgps_group(i))];
+            }
+            DgpsResidual res;
+            res.utime = setup.input.dgps[o.dgps].utime;
+            res.v_ned_m = -e.head<3>();
+            for (int i = 0; i < 3; ++i) {
+                res.w[i] = Q(i, i) > 0.0 ? -e[i] / std::sqrt(Q(i, i)) : 0.0;
+            }
+            res.test_statistic = o.T;
+            res.rejected = o.rejected;
+            r.rejected[o.dgps] = o.rejected ? 1 : 0;
+            r.residuals.push_back(res);
+            if (!o.rejected) {
+                r.omega += o.T;
+                r.observations += d;
+                sq += e.head<3>().cwiseAbs2();
+                ++accepted;
+            }
+        }
+    }
+    // The data fix the navigation states and the estimated sensor errors at the start (their
+    // priors are wide), and the 9 navigation states after each break.
+    int64_t breaks = 0;
+    for (const Node &n : nodes) {
+        breaks += n.kind == NodeKind::Break ? 1 : 0;
+    }
+    r.redundancy = r.observations - 9 - std::min(sensor_errors, 12) - 9 * breaks;
+    r.residual_rms_ned_m = accepted > 0 ? Eigen::Vector3d((sq / accepted).cwiseSqrt()) : Eigen::Vector3d::Zero();
+    if (r.redundancy > 0) {
+        const double upper = chi2_quantile(1.0 - config.global_test_alpha / 2.0, static_cast<double>(r.redundancy));
+        if (r.omega > upper) {
+            r.variance_scale = r.omega / static_cast<double>(r.redundancy);
+        }
+    }
+
+    OutputWriter writer(nodes, q, setup.output_interval_us, r.variance_scale, r.trajectory);
+    walk(final_setup, writer);
+    return r;
+}
+
+} // namespace geotraj::adjust

@@ -1,0 +1,90 @@
+// The last stage of the adjustment: a fixed-interval smoother of the INS error state around
+// the adjusted solution, which turns the arcs' separate mechanizations into one continuous
+// trajectory and brings the IMU noise into the stochastic model of the DGPS observations.
+//
+// Why (DESIGN.md, "The estimation"): inside an arc the least-squares solution is the
+// deterministic mechanization from the arc's initial values, and the arcs are joined by
+// weighted continuity pseudo-observations; so the delivered curve jumps by the tie residual
+// at every join, and the DGPS residuals of an arc are correlated by the IMU noise that the
+// model leaves out (sigma0, the global test and the w-tests are then wrong). Of the three
+// remedies the issue names, this one is chosen because it gives both a seamless curve and
+// white, correctly weighted DGPS residuals with one well-known method; collocation inside
+// arcs would fix the residuals but keeps the joins' closure to distribute, and arcs as short
+// as the DGPS interval multiply the unknowns by the fix count. The figures that decided are
+// printed by tests/adjust/accuracy_test.cpp (NavigationFlight.SmootherRemovesTheSeamsAtArcJoins:
+// the joins' steps with and without it) and tests/client/commands/third_party_flights_test.cpp
+// (accuracy and honesty against the optimal smoother given the truth).
+//
+// Method. The converged least-squares solution (arc initial values, sensor errors, per-arc
+// biases, lever arm) gives the nominal trajectory; the g-sensitive terms and the lever arm are
+// held at their estimates. About it, the 21-state error model of
+// error_dynamics.hpp is propagated with the IMU noise, updated at every DGPS epoch (a Kalman
+// filter; Groves 2013 §3.2, §14.2), and smoothed by the Rauch-Tung-Striebel recursion
+// (Rauch, Tung & Striebel 1965; Groves §3.4.2; Gelb 1974 §5.4):
+//   G_k = P_f(k) Phi_k+1^T P_p(k+1)^-1,  x_s(k) = x_f(k) + G_k (x_s(k+1) - x_p(k+1)),
+//   P_s(k) = P_f(k) + G_k (P_s(k+1) - P_p(k+1)) G_k^T.
+// The prior of the first epoch (and of the navigation states after a break of the IMU data)
+// is wide, so the result depends on the data, not on the least-squares solution it is
+// linearized about. At an arc join the nominal jumps from arc k's end to arc k+1's start;
+// the error state is moved by the same difference, so the corrected trajectory is continuous.
+// The nominal is then moved to the smoothed solution (arc initial values, per-arc biases, scale
+// factors) and the smoother run again while that moves any of them by more than 0.1 std: an
+// iterated smoother (Gelb 1974 §6.1), which makes the result independent of how well the
+// least-squares stage converged with a poor IMU or a poor noise model.
+// The smoothed error is kept at nodes (every DGPS epoch, every arc end, at least every second)
+// and, in the output pass, smoothed again over short propagation steps between them and
+// interpolated linearly to every IMU sample.
+//
+// Quality control is the filter's: each DGPS epoch's innovation is tested against its
+// predicted covariance, T = nu^T S^-1 nu ~ chi^2(dim) at outlier_alpha (Teunissen 2000,
+// "local test" of the recursive case), and sigma0 comes from the sum of the normalized
+// innovations, which are independent when the model is right (Teunissen & Salzmann 1989).
+#pragma once
+
+#include "service/adjust/adjust_config.hpp"
+#include "service/adjust/arc_pass.hpp"
+#include "service/adjust/arcs.hpp"
+#include "service/adjust/error_dynamics.hpp"
+#include "service/adjust/noise_estimation.hpp"
+#include "service/adjust/problem.hpp"
+#include "service/adjust/result.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace geotraj::adjust {
+
+struct SmootherSetup {
+    const PreparedInput &input;
+    const AdjustConfig &config;
+    const std::vector<Arc> &arcs;
+    const UnknownLayout &layout;
+    const Estimate &estimate;           // the adjusted solution: the nominal trajectory
+    int64_t output_interval_us = 0;     // 0 = every IMU sample
+    std::function<void()> check_cancel; // called before each arc of a pass; may throw
+};
+
+struct SmootherResult {
+    std::vector<TrajectoryEpoch> trajectory;
+    std::vector<DgpsResidual> residuals; // of every DGPS fix used, in time order
+    std::vector<char> rejected;          // per DGPS fix
+    int64_t observations = 0;            // DGPS components of the accepted epochs
+    int64_t redundancy = 0;              // observations minus the states the data had to fix
+    double omega = 0.0;                  // sum of nu^T S^-1 nu over the accepted epochs
+    double variance_scale = 1.0;         // sigma0^2 when the std were scaled a posteriori
+    Eigen::Vector3d residual_rms_ned_m = Eigen::Vector3d::Zero();
+    NoiseModel noise;        // the noise model used: estimated (noise_model estimate) or the settings'
+    NoiseModelStd noise_std; // its std when estimated
+    int noise_iterations = 0;
+    bool noise_converged = false;
+    int relinearizations = 0;        // smoother runs, each about the nominal the one before smoothed
+    double largest_correction = 0.0; // of the last run, in std: below 0.1 when the runs converged
+};
+
+// Throws AdjustError when the smoother cannot run (an innovation covariance that is not
+// positive). The output std are scaled by sigma0^2 when the global test fails upward (the
+// rule of the least-squares stage).
+SmootherResult smooth_trajectory(const SmootherSetup &setup);
+
+} // namespace geotraj::adjust

@@ -1,0 +1,94 @@
+// The smoother's nodes (smoother.hpp): the instants where the filter keeps its values, with
+// the transition and the process noise from the node before and the DGPS epochs observed
+// there; the forward filter and the Rauch-Tung-Striebel recursion over them. The noise
+// estimation (noise_estimation.hpp) reruns both with other variances, without a new pass over
+// the IMU data.
+#pragma once
+
+#include "service/adjust/error_dynamics.hpp"
+#include "service/adjust/noise_model.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace geotraj::adjust {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6xE = Eigen::Matrix<double, 6, kErrorStates>;
+
+// The smoother works on z = D^-1 x, D = diag(units), so that the variances of well-determined
+// states are of one order instead of spanning 1e-16 (rad/s)^2 to 1e2 m^2: position m,
+// velocity cm/s, attitude 1e-5 rad, accelerometer bias 1e-4 m/s^2, gyro bias 1e-7 rad/s, scale
+// factors 1e-4 (the perturbation sizes of unknowns.hpp). Wide priors and held states still
+// span many orders; the factorizations are LDLT and LLT with the Joseph-form update.
+ErrorVector state_units();
+
+// The DGPS variance group (noise_model.hpp) of an observation component.
+int dgps_group(int component); // 0..5 of an observation: N, E, D, vN, vE, vD
+
+// One DGPS epoch as the filter uses it: y = observed minus nominal antenna position (and
+// velocity), NED, y = H z + e, e ~ N(0, diag(var) times the group factors).
+struct Observation {
+    std::size_t dgps = 0;
+    int dim = 3;
+    Matrix6xE H = Matrix6xE::Zero();
+    Vector6d y = Vector6d::Zero();
+    Vector6d var = Vector6d::Ones();
+    double T = 0.0; // nu^T S^-1 nu of the innovation
+    bool rejected = false;
+};
+
+enum class NodeKind { Start, Step, Join, Break };
+
+// Noise matrices of all groups set to zero (Eigen's fixed-size matrices start uninitialized).
+inline std::array<ErrorMatrix, kNoiseGroups> zero_noise_groups() {
+    std::array<ErrorMatrix, kNoiseGroups> Q;
+    for (ErrorMatrix &m : Q) {
+        m.setZero();
+    }
+    return Q;
+}
+
+// The interval from the previous node: z_p = Phi z + shift, P_p = Phi P Phi^T +
+// sum_g q_g Q_g + Q_fixed. After filter_nodes and smooth_nodes: predicted, filtered and
+// smoothed values, and the smoother gain G of the interval to the next node.
+struct Node {
+    NodeKind kind = NodeKind::Step;
+    int64_t utime = 0;
+    ErrorMatrix Phi = ErrorMatrix::Identity();
+    ErrorVector shift = ErrorVector::Zero();
+    std::array<ErrorMatrix, kNoiseGroups> Q = zero_noise_groups();
+    ErrorMatrix Q_fixed = ErrorMatrix::Zero(); // bridged IMU samples; the prior after a break
+    std::vector<Observation> obs;
+    ErrorVector z_p, z_f, z_s;
+    ErrorMatrix P_p, P_f, P_s, G;
+};
+
+// The process noise of the interval to node n with the densities q.
+ErrorMatrix process_noise(const Node &n, const NoiseDensities &q);
+
+ErrorMatrix symmetric(const ErrorMatrix &P);
+
+struct FilterSettings {
+    ErrorVector prior_z = ErrorVector::Zero(); // at the first node
+    ErrorMatrix prior_P = ErrorMatrix::Identity();
+    NoiseDensities q{};
+    DgpsFactors r{1.0, 1.0, 1.0};
+    double crit3 = 0.0; // innovation test: reject when T exceeds (0 = no test)
+    double crit6 = 0.0;
+};
+
+// The forward Kalman filter over the nodes (Joseph-form update; Groves 2013 eq. 3.15-3.24),
+// with the innovation test of every DGPS epoch. Returns the log-likelihood of the accepted
+// epochs' innovations, -1/2 sum (ln det S + nu^T S^-1 nu) (without the constant; Schweppe
+// 1965). Throws AdjustError when an innovation covariance is not positive definite.
+double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings);
+
+// The Rauch-Tung-Striebel recursion back over the filtered nodes (Groves eq. 3.71-3.73).
+void smooth_nodes(std::vector<Node> &nodes);
+
+} // namespace geotraj::adjust
