@@ -339,11 +339,10 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
         dv_acc += s.dvel_b;
         dt_acc += s.dt_s;
         if (bridge != bridges.end() && bridge->imu_end == i + 1) {
-            // the rate error is the same all through the gap: the velocity and attitude errors
-            // grow with the gap's length, not with its square root
-            bridged_pos_var += std::pow(0.5 * bridge->f_std_mps2 * bridge->gap_s * bridge->gap_s, 2);
-            bridged_vel_var += std::pow(bridge->f_std_mps2 * bridge->gap_s, 2);
-            bridged_att_var += std::pow(bridge->w_std_radps * bridge->gap_s, 2);
+            const BridgeVariance v = bridge_variance(*bridge);
+            bridged_pos_var += v.pos_m2;
+            bridged_vel_var += v.vel_m2ps2;
+            bridged_att_var += v.att_rad2;
             ++bridge;
         }
         const double t_rel = static_cast<double>(s.utime - arc.start_utime) * 1e-6;

@@ -50,12 +50,10 @@ Params to_params(const NoiseModel &m) {
     return phi;
 }
 
-// ln L and its gradient in phi, from filtered and smoothed nodes with model m; also the
-// complete-data information in phi (diagonal), a first curvature.
+// ln L and its gradient in phi, from filtered and smoothed nodes with model m.
 struct Score {
     double log_likelihood = 0.0;
     Params gradient = Params::Zero();
-    Params information = Params::Zero();
     std::array<int64_t, kDgpsGroups> r_count{};
 };
 
@@ -75,7 +73,6 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
                 const double r = m.r[static_cast<std::size_t>(g)];
                 // in phi = ln r: r d/dr
                 s.gradient[kNoiseGroups + g] += 0.5 * ((e[i] * e[i] + c) / (r * o.var[i]) - 1.0);
-                s.information[kNoiseGroups + g] += 0.5;
                 ++s.r_count[static_cast<std::size_t>(g)];
             }
         }
@@ -99,7 +96,6 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
             const DrivenMatrix WU = W * n.Q[gu].topLeftCorner<kDriven, kDriven>();
             // in phi = ln q: q d/dq
             s.gradient[g] += 0.5 * m.q[gu] * ((WU * W).cwiseProduct(E).sum() - WU.trace());
-            s.information[g] += 0.5 * m.q[gu] * m.q[gu] * (WU * WU).trace();
         }
     }
     return s;

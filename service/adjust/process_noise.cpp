@@ -2,7 +2,14 @@
 
 #include "service/nav/attitude.hpp"
 
+#include <cmath>
+
 namespace geotraj::adjust {
+
+BridgeVariance bridge_variance(const BridgeNoise &b) {
+    const double T = b.gap_s;
+    return {std::pow(0.5 * b.f_std_mps2 * T * T, 2), std::pow(b.f_std_mps2 * T, 2), std::pow(b.w_std_radps * T, 2)};
+}
 
 std::vector<Matrix9d> propagate_process_noise(const std::vector<NoiseSample> &samples, const AdjustConfig &config) {
     using Matrix15d = Eigen::Matrix<double, 15, 15>;

@@ -17,6 +17,7 @@
 #pragma once
 
 #include "service/adjust/adjust_config.hpp"
+#include "service/adjust/problem.hpp"
 #include "service/adjust/unknowns.hpp"
 
 #include <Eigen/Core>
@@ -35,6 +36,16 @@ struct NoiseSample {
     double bridged_vel_var_m2ps2 = 0.0;
     double bridged_att_var_rad2 = 0.0;
 };
+
+// The variances per axis that one bridged gap leaves at the sample after it. The interpolated
+// rates err by (f_std, w_std) all through the gap, so the errors grow with its length T, not
+// with its square root: position 0.5 f T^2, velocity f T, attitude w T.
+struct BridgeVariance {
+    double pos_m2 = 0.0;
+    double vel_m2ps2 = 0.0;
+    double att_rad2 = 0.0;
+};
+BridgeVariance bridge_variance(const BridgeNoise &bridge);
 
 // The 9x9 navigation block of the error covariance, starting from zero at the first sample,
 // at every sample time (same length as `samples`).

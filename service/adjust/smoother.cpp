@@ -2,6 +2,7 @@
 
 #include "service/adjust/adjust_error.hpp"
 #include "service/adjust/noise_estimation.hpp"
+#include "service/adjust/process_noise.hpp"
 #include "service/adjust/smoother_nodes.hpp"
 #include "service/adjust/statistics.hpp"
 #include "service/nav/attitude.hpp"
@@ -178,10 +179,10 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
             since_node += sample.dt_s;
             if (bridge != bridges.end() && bridge->imu_end == i + 1) {
                 // the interpolated rates err by the same amount all through the gap
-                const double g = bridge->gap_s;
-                Q_bridge.block<3, 3>(0, 0).diagonal().array() += std::pow(0.5 * bridge->f_std_mps2 * g * g, 2);
-                Q_bridge.block<3, 3>(3, 3).diagonal().array() += std::pow(bridge->f_std_mps2 * g, 2);
-                Q_bridge.block<3, 3>(6, 6).diagonal().array() += std::pow(bridge->w_std_radps * g, 2);
+                const BridgeVariance v = bridge_variance(*bridge);
+                Q_bridge.block<3, 3>(0, 0).diagonal().array() += v.pos_m2;
+                Q_bridge.block<3, 3>(3, 3).diagonal().array() += v.vel_m2ps2;
+                Q_bridge.block<3, 3>(6, 6).diagonal().array() += v.att_rad2;
                 ++bridge;
             }
             v.sample(ins.nav);
@@ -284,13 +285,14 @@ struct NodeBuilder {
     }
 };
 
-// The trajectory epoch of nominal state x corrected by the smoothed error z (covariance P).
-TrajectoryEpoch corrected_epoch(const nav::NavState &x, const ErrorVector &z, const ErrorMatrix &P, double scale) {
-    const ErrorVector u = state_units();
-    const ErrorVector dx = z.cwiseProduct(u);
-    const ErrorMatrix C = u.asDiagonal() * P * u.asDiagonal() * scale;
+// The trajectory epoch of nominal state x corrected by the smoothed navigation error z_nav
+// (scaled, covariance P_nav; u the units of the navigation states).
+TrajectoryEpoch corrected_epoch(const nav::NavState &x, const Vector9d &z_nav, const Matrix9d &P_nav, const Vector9d &u,
+                                double scale) {
+    const Vector9d dx = z_nav.cwiseProduct(u);
+    const Matrix9d C = u.asDiagonal() * P_nav * u.asDiagonal() * scale;
     TrajectoryEpoch e;
-    e.state = apply_state_correction(x, -dx.head<9>());
+    e.state = apply_state_correction(x, -dx);
     e.state.utime = x.utime;
     e.std_pos_ned_m = C.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
     e.std_vel_ned_mps = C.diagonal().segment<3>(3).cwiseMax(0.0).cwiseSqrt();
@@ -308,6 +310,7 @@ struct OutputWriter {
 
     const std::vector<Node> &nodes;
     const NoiseDensities &q;
+    const Vector9d u_nav = state_units().head<9>();
     int64_t interval_us = 0;
     double scale = 1.0;
     std::vector<TrajectoryEpoch> &out;
@@ -341,7 +344,7 @@ struct OutputWriter {
     void node(const WalkNode &) {
         const Node &n = nodes[next_node];
         if (pending_start) {
-            out.push_back(corrected_epoch(start_state, n.z_s, n.P_s, scale));
+            out.push_back(corrected_epoch(start_state, n.z_s.head<9>(), n.P_s.topLeftCorner<9, 9>(), u_nav, scale));
             pending_start = false;
         }
         if (next_node > 0 && !steps.empty()) {
@@ -362,10 +365,7 @@ struct OutputWriter {
         t[0] = from.utime;
         for (std::size_t i = 0; i < m; ++i) {
             const Step &st = steps[i];
-            ErrorMatrix Q = st.Q_fixed;
-            for (int g = 0; g < kNoiseGroups; ++g) {
-                Q += q[static_cast<std::size_t>(g)] * st.Q[static_cast<std::size_t>(g)];
-            }
+            const ErrorMatrix Q = combined_noise(st.Q, st.Q_fixed, q);
             z[i + 1] = st.Phi * z[i];
             P[i + 1] = symmetric(st.Phi * P[i] * st.Phi.transpose() + Q);
             t[i + 1] = st.end_utime;
@@ -386,8 +386,9 @@ struct OutputWriter {
             }
             const double span = static_cast<double>(t[i + 1] - t[i]);
             const double w = span > 0.0 ? std::clamp(static_cast<double>(x.utime - t[i]) / span, 0.0, 1.0) : 1.0;
-            out.push_back(
-                corrected_epoch(x, (1.0 - w) * zs[i] + w * zs[i + 1], (1.0 - w) * Ps[i] + w * Ps[i + 1], scale));
+            out.push_back(corrected_epoch(x, (1.0 - w) * zs[i].head<9>() + w * zs[i + 1].head<9>(),
+                                          (1.0 - w) * Ps[i].topLeftCorner<9, 9>() + w * Ps[i + 1].topLeftCorner<9, 9>(),
+                                          u_nav, scale));
         }
     }
 };

@@ -15,13 +15,16 @@ ErrorVector state_units() {
 
 int dgps_group(int component) { return component < 2 ? kHorizontal : component == 2 ? kVertical : kVelocity; }
 
-ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) {
-    ErrorMatrix Q = n.Q_fixed;
+ErrorMatrix combined_noise(const std::array<ErrorMatrix, kNoiseGroups> &Q, const ErrorMatrix &Q_fixed,
+                           const NoiseDensities &q) {
+    ErrorMatrix sum = Q_fixed;
     for (int g = 0; g < kNoiseGroups; ++g) {
-        Q += q[static_cast<std::size_t>(g)] * n.Q[static_cast<std::size_t>(g)];
+        sum += q[static_cast<std::size_t>(g)] * Q[static_cast<std::size_t>(g)];
     }
-    return Q;
+    return sum;
 }
+
+ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) { return combined_noise(n.Q, n.Q_fixed, q); }
 
 ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); }
 

@@ -68,6 +68,9 @@ struct Node {
     ErrorMatrix P_p, P_f, P_s, G;
 };
 
+// sum_g q_g Q_g + Q_fixed: the process noise of groups Q (per unit density) with densities q.
+ErrorMatrix combined_noise(const std::array<ErrorMatrix, kNoiseGroups> &Q, const ErrorMatrix &Q_fixed,
+                           const NoiseDensities &q);
 // The process noise of the interval to node n with the densities q.
 ErrorMatrix process_noise(const Node &n, const NoiseDensities &q);
 
