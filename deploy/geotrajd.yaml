@@ -68,6 +68,11 @@ engine:
   # estimate: the IMU noise densities and the DGPS std factors estimated from the data (the
   # figures set here are the starting values); fixed: used as set.
   noise_model: estimate
+  # The time-correlated part of the DGPS position errors (a Gauss-Markov wander, carried by the
+  # smoother): std horizontal,vertical, m, at its correlation time, s; the starting values when
+  # estimated. 0,0 with noise_model fixed: white DGPS errors.
+  dgps_correlated_std_m: 0.005,0.01
+  dgps_correlation_time_s: 60
   # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
   # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.
   gnss_time_offset_ms: 0

@@ -107,6 +107,8 @@ std::vector<std::string> setting_keys() {
             "scale_prior_ppm",
             "lever_arm_prior_m",
             "dgps_std_scale",
+            "dgps_correlated_std_m",
+            "dgps_correlation_time_s",
             "dgps_std_scale_single",
             "dgps_std_scale_dgps",
             "dgps_std_scale_float",
@@ -173,6 +175,15 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.scale_prior = parse_double(key, value) * 1e-6;
     } else if (key == "lever_arm_prior_m") {
         c.lever_arm_prior_m = parse_double(key, value);
+    } else if (key == "dgps_correlated_std_m") {
+        const std::size_t comma = value.find(',');
+        if (comma == std::string_view::npos || value.find(',', comma + 1) != std::string_view::npos) {
+            throw bad(key, value, "expected two comma-separated numbers horizontal,vertical");
+        }
+        c.dgps_correlated_std_m = {parse_double(key, value.substr(0, comma)),
+                                   parse_double(key, value.substr(comma + 1))};
+    } else if (key == "dgps_correlation_time_s") {
+        c.dgps_correlation_time_s = parse_double(key, value);
     } else if (key == "dgps_std_scale") {
         c.dgps_std_scale = parse_double(key, value);
     } else if (key == "dgps_std_scale_single") {
@@ -309,6 +320,12 @@ void validate(const AdjustConfig &c) {
                 c.g_sens_prior > 0.0 && c.lever_arm_prior_m > 0.0,
             "a-priori standard deviations must be positive");
     require(c.dgps_std_scale > 0.0, "dgps_std_scale must be positive");
+    require(c.dgps_correlated_std_m.minCoeff() >= 0.0 && c.dgps_correlated_std_m.maxCoeff() < 100.0,
+            "dgps_correlated_std_m must be two std in [0, 100) m");
+    require(c.dgps_correlation_time_s > 0.0, "dgps_correlation_time_s must be positive");
+    require(!c.smoother || c.noise_model != NoiseModelMode::Estimate || c.dgps_correlated_std_m.minCoeff() > 0.0,
+            "noise_model estimate starts from dgps_correlated_std_m: both must be positive (or set noise_model: "
+            "fixed)");
     require(c.dgps_std_scale_single > 0.0 && c.dgps_std_scale_dgps > 0.0 && c.dgps_std_scale_float > 0.0,
             "dgps_std_scale_single, _dgps and _float must be positive");
     require(c.global_test_alpha > 0.0 && c.global_test_alpha < 0.5, "global_test_alpha must be in (0, 0.5)");

@@ -63,6 +63,12 @@ struct AdjustConfig {
     double g_sens_prior = 1e-4;          // rad/s per m/s^2
     double lever_arm_prior_m = 2.0;
 
+    // The time-correlated part of the DGPS position errors (smoother only, error_dynamics.hpp):
+    // its std, horizontal and vertical, m, and its correlation time, s. The fixes' own std are
+    // taken as their white part. 0,0 makes the DGPS errors white.
+    Eigen::Vector2d dgps_correlated_std_m{0.005, 0.01};
+    double dgps_correlation_time_s = 60.0;
+
     // DGPS: multiply the given std by this factor; velocities used as observations if present.
     double dgps_std_scale = 1.0;
     bool use_dgps_velocity = true;

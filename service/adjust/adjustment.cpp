@@ -501,10 +501,17 @@ std::vector<EstimatedParameter> noise_parameters(const NoiseModel &m, const Nois
     add("accel_bias_instability", m.q[kAccelBiasWalk] * tau / 2.0, sd.q[kAccelBiasWalk] * tau / 2.0, 1e5, "mGal");
     add("gyro_bias_instability", m.q[kGyroBiasWalk] * tau / 2.0, sd.q[kGyroBiasWalk] * tau / 2.0, kDegPerRad * 3600.0,
         "deg/h");
-    const std::array<const char *, kDgpsGroups> names = {"dgps_std_factor_horizontal", "dgps_std_factor_vertical",
-                                                         "dgps_std_factor_velocity"};
+    // the DGPS error walk 2 sigma^2 / tau_d likewise, at the set dgps_correlation_time_s
+    const double tau_d = config.dgps_correlation_time_s;
+    add("dgps_correlated_std_horizontal", m.q[kDgpsHorizontalWalk] * tau_d / 2.0,
+        sd.q[kDgpsHorizontalWalk] * tau_d / 2.0, 1.0, "m");
+    add("dgps_correlated_std_vertical", m.q[kDgpsVerticalWalk] * tau_d / 2.0, sd.q[kDgpsVerticalWalk] * tau_d / 2.0,
+        1.0, "m");
+    const std::array<const char *, kDgpsGroups> names = {
+        "dgps_std_factor_horizontal", "dgps_std_factor_vertical", "dgps_std_factor_velocity",
+        "dgps_std_factor_horizontal_not_fixed", "dgps_std_factor_vertical_not_fixed"};
     for (std::size_t g = 0; g < kDgpsGroups; ++g) {
-        if (sd.r_count[g] > 0 || config.noise_model == NoiseModelMode::Fixed) {
+        if (sd.r_count[g] > 0 || (config.noise_model == NoiseModelMode::Fixed && g < kHorizontalNotFixed)) {
             add(names[g], m.r[g], sd.r[g], 1.0, "");
         }
     }
@@ -514,6 +521,21 @@ std::vector<EstimatedParameter> noise_parameters(const NoiseModel &m, const Nois
 } // namespace
 
 namespace {
+
+// The scale factors of the result (parameters and sensor_errors) as the smoother estimated them.
+void update_scale_factors(AdjustResult &result, const SmootherResult &sm) {
+    const auto names = nav::imu_error_names(nav::ImuErrorSet::BiasScale);
+    for (EstimatedParameter &p : result.parameters) {
+        for (int m = 6; m < 12; ++m) {
+            if (p.name == names[static_cast<std::size_t>(m)]) {
+                p.value = sm.scale_factors[m - 6];
+                p.std = sm.scale_factor_std[m - 6];
+            }
+        }
+    }
+    result.sensor_errors.accel_scale = sm.scale_factors.head<3>();
+    result.sensor_errors.gyro_scale = sm.scale_factors.tail<3>();
+}
 
 AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
                          const CancelCheck &cancelled) {
@@ -760,6 +782,7 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     result.sensor_errors = reported;
     result.lever_arm_m = est.lever_arm_b;
 
+    std::string scales_note;
     if (config.smoother) {
         // The last stage: the trajectory, the residuals, their tests and sigma0 from the
         // smoother about the adjusted solution (smoother.hpp).
@@ -792,6 +815,17 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
         sum.converged = settled_runs;
         result.noise_model = sm.noise;
         result.noise_model_std = sm.noise_std;
+        // the scale factors as the smoother has them (held at zero when the data do not show them)
+        if (nav::imu_error_count(config.sensor_errors) >= 12) {
+            update_scale_factors(result, sm);
+            const char *held[] = {"accelerometer", "gyro"};
+            for (int g = 0; g < 2; ++g) {
+                if (sm.scales_held[static_cast<std::size_t>(g)]) {
+                    scales_note += std::string(scales_note.empty() ? "" : "; ") + "the " + held[g] +
+                                   " scale factors are held at zero: the data do not show them (Akaike's rule)";
+                }
+            }
+        }
     } else {
         result.trajectory = adj.output(est, lin, cov, variance_scale);
     }
@@ -811,6 +845,9 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
         note << "the smoother's relinearizations did not settle: the last moved the solution by "
              << sum.smoother_largest_correction << " std. ";
     }
+    if (!scales_note.empty()) {
+        note << scales_note << ". ";
+    }
     note << describe_input(in);
     sum.message = note.str();
     sum.mechanization_time_s = adj.pass_time();
@@ -828,7 +865,7 @@ std::optional<AdjustConfig> with_estimated_noise(const AdjustConfig &config, con
     const NoiseDensities set = noise_densities(config);
     bool changed = false;
     const double tau = config.bias_correlation_time_s;
-    for (int g = 0; g < kNoiseGroups; ++g) {
+    for (int g = 0; g <= kGyroBiasWalk; ++g) { // the DGPS error walks are the smoother's alone
         const auto gu = static_cast<std::size_t>(g);
         const double q = model.q[gu];
         if (!(sd.q[gu] < 0.5 * q) || std::abs(std::log(q / set[gu])) < std::log(4.0)) {
@@ -845,7 +882,7 @@ std::optional<AdjustConfig> with_estimated_noise(const AdjustConfig &config, con
         case kAccelBiasWalk:
             next.accel_bias_instability_mps2 = std::sqrt(q * tau / 2.0);
             break;
-        default:
+        default: // kGyroBiasWalk
             next.gyro_bias_instability_radps = std::sqrt(q * tau / 2.0);
             break;
         }

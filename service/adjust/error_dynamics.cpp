@@ -6,13 +6,16 @@ namespace geotraj::adjust {
 
 NoiseDensities noise_densities(const AdjustConfig &config) {
     const double tau = config.bias_correlation_time_s;
+    const double tau_d = config.dgps_correlation_time_s;
     return {config.vrw_mps_per_sqrt_s * config.vrw_mps_per_sqrt_s,
             config.arw_rad_per_sqrt_s * config.arw_rad_per_sqrt_s,
             2.0 * config.accel_bias_instability_mps2 * config.accel_bias_instability_mps2 / tau,
-            2.0 * config.gyro_bias_instability_radps * config.gyro_bias_instability_radps / tau};
+            2.0 * config.gyro_bias_instability_radps * config.gyro_bias_instability_radps / tau,
+            2.0 * config.dgps_correlated_std_m[0] * config.dgps_correlated_std_m[0] / tau_d,
+            2.0 * config.dgps_correlated_std_m[1] * config.dgps_correlated_std_m[1] / tau_d};
 }
 
-ErrorTransition error_transition(const NominalStep &s) {
+ErrorTransition error_transition(const NominalStep &s, double dgps_tau_s) {
     ErrorMatrix F = ErrorMatrix::Zero();
     F.block<3, 3>(0, 3).setIdentity();
     F(5, 2) = 2.0 * s.gravity_mps2 / s.radius_m; // vertical gravity gradient (Groves eq. 14.63)
@@ -23,18 +26,28 @@ ErrorTransition error_transition(const NominalStep &s) {
     F.block<3, 3>(6, 12) = -s.C_bn;
     F.block<3, 3>(3, 15) = -s.C_bn * s.f_b.asDiagonal();
     F.block<3, 3>(6, 18) = -s.C_bn * s.w_ib_b.asDiagonal();
+    F.block<3, 3>(kDgpsErrorStates, kDgpsErrorStates).diagonal().setConstant(-1.0 / dgps_tau_s);
     const ErrorMatrix Fh = F * s.h_s;
     ErrorTransition t;
     t.Phi = ErrorMatrix::Identity() + Fh + 0.5 * Fh * Fh;
-    constexpr std::array<int, kNoiseGroups> first_row = {3, 6, 9, 12};
-    for (int g = 0; g < kNoiseGroups; ++g) {
+    // The IMU groups drive three states each and reach the first 15 (navigation and biases):
+    // Phi G G^T Phi^T with G G^T the identity on the group's states.
+    constexpr std::array<int, 4> first_row = {3, 6, 9, 12};
+    for (int g = 0; g <= kGyroBiasWalk; ++g) {
         const int r = first_row[static_cast<std::size_t>(g)];
-        // Phi G G^T Phi^T with G G^T the identity on the group's three states
-        const Eigen::Matrix<double, kErrorStates, 3> PhiG = t.Phi.middleCols<3>(r);
-        ErrorMatrix Q = PhiG * PhiG.transpose();
-        Q.block<3, 3>(r, r) += Eigen::Matrix3d::Identity();
-        t.Q[static_cast<std::size_t>(g)] = 0.5 * s.h_s * Q;
+        const Eigen::Matrix<double, 15, 3> PhiG = t.Phi.block<15, 3>(0, r);
+        ErrorMatrix &Q = t.Q[static_cast<std::size_t>(g)];
+        Q.setZero();
+        Q.topLeftCorner<15, 15>() = 0.5 * s.h_s * PhiG * PhiG.transpose();
+        Q.block<3, 3>(r, r).diagonal().array() += 0.5 * s.h_s;
     }
+    // The DGPS error walks drive their own states, which decay and couple to nothing.
+    const double d = t.Phi(kDgpsErrorStates, kDgpsErrorStates), per_density = 0.5 * s.h_s * (d * d + 1.0);
+    for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
+        t.Q[static_cast<std::size_t>(g)].setZero();
+    }
+    t.Q[kDgpsHorizontalWalk].block<2, 2>(kDgpsErrorStates, kDgpsErrorStates).diagonal().setConstant(per_density);
+    t.Q[kDgpsVerticalWalk](kDgpsErrorStates + 2, kDgpsErrorStates + 2) = per_density;
     return t;
 }
 

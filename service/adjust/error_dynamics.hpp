@@ -17,10 +17,21 @@
 // horizontal Schuler terms and the velocity terms of psi' (both ~ 1/R) are dropped: they act
 // over the Schuler period (84 min), and the smoother is pinned by DGPS far more often.
 //
+//
+// The last three states are the time-correlated part e of the DGPS position errors (NED,
+// metres): a fix is antenna + e + white noise, e a first-order Gauss-Markov process
+//   e' = -e / tau_d + w_d,   E[w_d w_d^T] = 2 sigma_d^2 / tau_d   (Gelb 1974 §3.8; Groves eq. 3.61),
+// with one correlation time tau_d and the variances sigma_d^2 of the horizontal and the vertical
+// axes. Carrier-phase positions wander over seconds to minutes (multipath, the receiver's own
+// filter, residual atmosphere), so consecutive fixes at 1-10 Hz are not independent; with e
+// left out, that wander can only be explained as IMU noise, and the filter then trusts the
+// IMU too little wherever fixes are missing.
+//
 // Process noise by group, each per unit density, so that a noise model with scaled densities
 // is a weighted sum of fixed matrices (noise_estimation.hpp needs this): the white noise
-// w_a (VRW^2), w_g (ARW^2), and the bias random walks w_ba, w_bg. Sensor noise is taken
-// isotropic, so C_bn (s^2 I) C_bn^T = s^2 I in n.
+// w_a (VRW^2), w_g (ARW^2), the bias random walks w_ba, w_bg, and the DGPS error walks w_d of
+// the horizontal and the vertical axes. Sensor noise is taken isotropic, so
+// C_bn (s^2 I) C_bn^T = s^2 I in n.
 #pragma once
 
 #include "service/adjust/adjust_config.hpp"
@@ -31,19 +42,30 @@
 
 namespace geotraj::adjust {
 
-inline constexpr int kErrorStates = 21;
+inline constexpr int kErrorStates = 24;
+// The first state of each block.
+inline constexpr int kSensorErrorStates = 9; // biases and scale factors, 12 states
+inline constexpr int kDgpsErrorStates = 21;  // the DGPS position errors, 3 states
 using ErrorVector = Eigen::Matrix<double, kErrorStates, 1>;
 using ErrorMatrix = Eigen::Matrix<double, kErrorStates, kErrorStates>;
 
 // The noise groups: velocity random walk, angle random walk, accelerometer and gyro bias
-// random walk.
-enum NoiseGroup { kVrw = 0, kArw = 1, kAccelBiasWalk = 2, kGyroBiasWalk = 3 };
-inline constexpr int kNoiseGroups = 4;
+// random walk, the horizontal and the vertical DGPS error walk.
+enum NoiseGroup {
+    kVrw = 0,
+    kArw = 1,
+    kAccelBiasWalk = 2,
+    kGyroBiasWalk = 3,
+    kDgpsHorizontalWalk = 4,
+    kDgpsVerticalWalk = 5
+};
+inline constexpr int kNoiseGroups = 6;
 
-// Densities of the noise groups: (m/s)^2/s, rad^2/s, (m/s^2)^2/s, (rad/s)^2/s.
+// Densities of the noise groups: (m/s)^2/s, rad^2/s, (m/s^2)^2/s, (rad/s)^2/s, m^2/s, m^2/s.
 using NoiseDensities = std::array<double, kNoiseGroups>;
 
-// The densities the settings give: VRW^2, ARW^2 and 2 sigma^2 / tau for the biases.
+// The densities the settings give: VRW^2, ARW^2 and 2 sigma^2 / tau for the biases and the
+// DGPS errors.
 NoiseDensities noise_densities(const AdjustConfig &config);
 
 // The nominal trajectory over one propagation step, as the error model needs it.
@@ -65,7 +87,8 @@ struct ErrorTransition {
     std::array<ErrorMatrix, kNoiseGroups> Q; // per unit density
 };
 
-// Phi = I + F h + (F h)^2 / 2, Q_g = (Phi G_g G_g^T Phi^T + G_g G_g^T) h / 2 (Groves eq. 3.33, 3.46).
-ErrorTransition error_transition(const NominalStep &step);
+// Phi = I + F h + (F h)^2 / 2, Q_g = (Phi G_g G_g^T Phi^T + G_g G_g^T) h / 2 (Groves eq. 3.33,
+// 3.46); dgps_tau_s is the correlation time of the DGPS errors.
+ErrorTransition error_transition(const NominalStep &step, double dgps_tau_s);
 
 } // namespace geotraj::adjust

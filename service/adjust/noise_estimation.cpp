@@ -15,7 +15,8 @@ using Params = Eigen::Matrix<double, kComponents, 1>;
 using ParamMatrix = Eigen::Matrix<double, kComponents, kComponents>;
 
 // The states the IMU noise drives: position, velocity, attitude and the biases (the scale
-// factors are constants).
+// factors are constants). The DGPS error walks drive only the DGPS error states, so the
+// process noise is block diagonal in the two sets and each is scored on its own block.
 constexpr int kDriven = 15;
 using DrivenMatrix = Eigen::Matrix<double, kDriven, kDriven>;
 
@@ -57,9 +58,20 @@ struct Score {
     std::array<int64_t, kDgpsGroups> r_count{};
 };
 
-Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood) {
+Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood, double dgps_tau_s) {
     Score s;
     s.log_likelihood = log_likelihood;
+    {
+        // the DGPS errors' prior at the first node is their stationary variance, q tau / 2:
+        // in phi = ln q, 1/2 (E[e0^2] / var - 1) per state
+        const Node &n = nodes.front();
+        const Eigen::Vector3d var = dgps_prior_variance(m.q, dgps_tau_s);
+        for (int i = 0; i < 3; ++i) {
+            const int j = kDgpsErrorStates + i;
+            const double e2 = n.z_s[j] * n.z_s[j] + n.P_s(j, j);
+            s.gradient[i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk] += 0.5 * (e2 / var[i] - 1.0);
+        }
+    }
     for (std::size_t k = 0; k < nodes.size(); ++k) {
         const Node &n = nodes[k];
         for (const Observation &o : n.obs) {
@@ -69,7 +81,10 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
             const Eigen::VectorXd e = o.y.head(o.dim) - o.H.topRows(o.dim) * n.z_s;
             for (int i = 0; i < o.dim; ++i) {
                 const double c = o.H.row(i).dot(n.P_s * o.H.row(i).transpose());
-                const int g = dgps_group(i);
+                const int g = dgps_group(i, o.fixed);
+                if (g >= kHorizontalNotFixed) {
+                    continue; // held (noise_model.hpp)
+                }
                 const double r = m.r[static_cast<std::size_t>(g)];
                 // in phi = ln r: r d/dr
                 s.gradient[kNoiseGroups + g] += 0.5 * ((e[i] * e[i] + c) / (r * o.var[i]) - 1.0);
@@ -81,21 +96,36 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
         }
         const Node &prev = nodes[k - 1];
         const ErrorVector w = n.z_s - n.Phi * prev.z_s - n.shift;
-        const ErrorMatrix PG = n.P_s * prev.G.transpose();
-        const ErrorMatrix C =
-            n.P_s - PG * n.Phi.transpose() - n.Phi * PG.transpose() + n.Phi * prev.P_s * n.Phi.transpose();
-        const DrivenMatrix E = (w * w.transpose() + C).topLeftCorner<kDriven, kDriven>();
-        const DrivenMatrix Q = process_noise(n, m.q).topLeftCorner<kDriven, kDriven>();
-        const Eigen::LLT<DrivenMatrix> llt(Q);
-        if (llt.info() != Eigen::Success) {
-            continue;
+        // E restricted to the driven states: the IMU block (the first 15 rows) and the DGPS
+        // errors' diagonal
+        const Eigen::Matrix<double, kDriven, kErrorStates> Phi_top = n.Phi.topRows<kDriven>();
+        const Eigen::Matrix<double, kDriven, kErrorStates> PG_top = n.P_s.topRows<kDriven>() * prev.G.transpose();
+        const DrivenMatrix cross = PG_top * Phi_top.transpose();
+        const DrivenMatrix E_imu = w.head<kDriven>() * w.head<kDriven>().transpose() +
+                                   n.P_s.topLeftCorner<kDriven, kDriven>() - cross - cross.transpose() +
+                                   Phi_top * prev.P_s * Phi_top.transpose();
+        const ErrorMatrix Q = process_noise(n, m.q);
+        const Eigen::LLT<DrivenMatrix> llt(Q.topLeftCorner<kDriven, kDriven>());
+        if (llt.info() == Eigen::Success) {
+            const DrivenMatrix W = llt.solve(DrivenMatrix::Identity());
+            for (int g = 0; g <= kGyroBiasWalk; ++g) {
+                const auto gu = static_cast<std::size_t>(g);
+                const DrivenMatrix WU = W * n.Q[gu].topLeftCorner<kDriven, kDriven>();
+                // in phi = ln q: q d/dq
+                s.gradient[g] += 0.5 * m.q[gu] * ((WU * W).cwiseProduct(E_imu).sum() - WU.trace());
+            }
         }
-        const DrivenMatrix W = llt.solve(DrivenMatrix::Identity());
-        for (int g = 0; g < kNoiseGroups; ++g) {
-            const auto gu = static_cast<std::size_t>(g);
-            const DrivenMatrix WU = W * n.Q[gu].topLeftCorner<kDriven, kDriven>();
-            // in phi = ln q: q d/dq
-            s.gradient[g] += 0.5 * m.q[gu] * ((WU * W).cwiseProduct(E).sum() - WU.trace());
+        // the DGPS error states, each axis on its own (diagonal noise)
+        for (int i = 0; i < 3; ++i) {
+            const int j = kDgpsErrorStates + i;
+            const auto gu = static_cast<std::size_t>(i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk);
+            const double Qj = Q(j, j), Uj = n.Q[gu](j, j), d = n.Phi(j, j);
+            // E_jj = w_j^2 + P_s(j,j) - 2 d (P_s G^T)_jj + d^2 P_s,prev(j,j) (Phi is diagonal there)
+            const double Ejj =
+                w[j] * w[j] + n.P_s(j, j) - 2.0 * d * n.P_s.row(j).dot(prev.G.row(j)) + d * d * prev.P_s(j, j);
+            if (Qj > 0.0) {
+                s.gradient[gu] += 0.5 * m.q[gu] * (Uj * Ejj / (Qj * Qj) - Uj / Qj);
+            }
         }
     }
     return s;
@@ -115,7 +145,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
         fs.r = m.r;
         const double ll = filter_nodes(nodes, fs);
         smooth_nodes(nodes);
-        sc = score(nodes, m, ll);
+        sc = score(nodes, m, ll, fs.dgps_tau_s);
         f = -ll + 0.5 * prior_w * (phi - phi0).squaredNorm();
         grad = -sc.gradient + prior_w * (phi - phi0);
     };
@@ -129,6 +159,11 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
     auto inverse_hessian = [&](const Params &at, const Params &grad_at) {
         ParamMatrix H;
         for (int j = 0; j < kComponents; ++j) {
+            if (j >= kNoiseGroups && sc.r_count[static_cast<std::size_t>(j - kNoiseGroups)] == 0) {
+                // a DGPS group without observations: only its prior curves the objective
+                H.col(j) = prior_w * Params::Unit(j);
+                continue;
+            }
             Params p = at, g;
             double fj = 0.0;
             Score sj;

@@ -1,9 +1,10 @@
 // The noise model from the data: variance component estimation over the smoother's nodes
 // (smoother_nodes.hpp), each step a filter and smoother run with the current variances.
 //
-// The unknowns are the densities of the four IMU noise groups (error_dynamics.hpp: VRW^2,
-// ARW^2, the accelerometer and gyro bias random walks) and factors on the DGPS variances of
-// three groups (horizontal, vertical, velocity), theta, estimated in phi = ln theta by maximum
+// The unknowns are the densities of the six noise groups (error_dynamics.hpp: VRW^2, ARW^2,
+// the accelerometer and gyro bias random walks, the horizontal and vertical DGPS error walks)
+// and factors on the DGPS variances of three groups of the fixed fixes (horizontal, vertical,
+// velocity; noise_model.hpp), theta, estimated in phi = ln theta by maximum
 // likelihood of the filter's innovations (Schweppe 1965; the prediction-error form of the
 // likelihood), with a weak log-normal prior about the settings' values (three decades, 1
 // sigma) that keeps components the flight does not excite where the settings put them:
@@ -17,7 +18,9 @@
 //     E_k = E[w_k w_k^T | all] = w_s w_s^T + P_s(k+1) - P_s(k+1) G_k^T Phi^T - Phi G_k P_s(k+1)
 //           + Phi P_s(k) Phi^T (w_k = z_k+1 - Phi z_k - shift; the lag-one covariance
 //           P_s(k+1) G_k^T),
-//   d ln L / d r_g = 1/2 sum_i [(e_i^2 + (H P_s H^T)_ii) / (r_g^2 var_i) - 1 / r_g].
+//   d ln L / d r_g = 1/2 sum_i [(e_i^2 + (H P_s H^T)_ii) / (r_g^2 var_i) - 1 / r_g],
+// and the DGPS errors' stationary prior at the first node adds 1/2 [E(e_0^2) / var_0 - 1] per
+// axis in phi of its walk (var_0 = q tau / 2).
 // The curvature is taken by differences of that gradient at the start and at the end; the
 // reported std come from its inverse at the end (std(theta) = theta std(phi)).
 #pragma once

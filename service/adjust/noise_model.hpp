@@ -10,15 +10,20 @@
 
 namespace geotraj::adjust {
 
-// The DGPS variance groups: horizontal position (N, E), vertical position, velocity.
-enum DgpsGroup { kHorizontal = 0, kVertical = 1, kVelocity = 2 };
-inline constexpr int kDgpsGroups = 3;
+// The DGPS variance groups: horizontal position (N, E), vertical position, velocity, and the
+// positions of fixes without fixed ambiguities (float, code-differential, single) apart. Those
+// are held at 1, never estimated: their std are the receiver's guesses times the user's
+// dgps_std_scale_float/_dgps/_single, and their errors are offsets that last the float period
+// more than scatter, so a factor fitted to their scatter would undo the user's distrust (and
+// shared with the fixed fixes, it lets the correlated DGPS error take over the white one).
+enum DgpsGroup { kHorizontal = 0, kVertical = 1, kVelocity = 2, kHorizontalNotFixed = 3, kVerticalNotFixed = 4 };
+inline constexpr int kDgpsGroups = 5;
 // Factors on the DGPS variances by group (1 = as the fixes' std say).
 using DgpsFactors = std::array<double, kDgpsGroups>;
 
 struct NoiseModel {
     NoiseDensities q{}; // IMU noise densities by NoiseGroup
-    DgpsFactors r{1.0, 1.0, 1.0};
+    DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0};
 };
 
 struct NoiseModelStd {

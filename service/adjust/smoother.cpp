@@ -13,6 +13,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace geotraj::adjust {
@@ -38,20 +39,64 @@ constexpr double kNodeInterval_s = 1.0;
 // The prior of the navigation states where the data start (and after a break): wide against
 // any error of the least-squares solution it is linearized about, so the data decide. The
 // sensor errors have the a-priori std of the adjustment about zero; those the configured
-// set does not estimate are held (a std of 1e-3 of their unit).
+// set does not estimate are held (a std of 1e-3 of their unit). The DGPS errors start with
+// the stationary std of their process (set by the noise model, FilterSettings).
 ErrorVector prior_std(const AdjustConfig &config) {
     const ErrorVector u = state_units();
     const int n = nav::imu_error_count(config.sensor_errors);
     ErrorVector s;
     s << 10, 10, 10, 1, 1, 1, 0.02, 0.02, 0.1, Eigen::Vector3d::Constant(config.accel_bias_prior_mps2),
         Eigen::Vector3d::Constant(config.gyro_bias_prior_radps),
-        Eigen::Matrix<double, 6, 1>::Constant(config.scale_prior);
-    for (int i = 9; i < kErrorStates; ++i) {
-        if (i - 9 >= n) {
+        Eigen::Matrix<double, 6, 1>::Constant(config.scale_prior), Eigen::Vector3d::Zero();
+    for (int i = kSensorErrorStates; i < kDgpsErrorStates; ++i) {
+        if (i - kSensorErrorStates >= n) {
             s[i] = 1e-3 * u[i];
         }
     }
     return s;
+}
+
+// The scale-factor groups (accelerometer, gyro) taken out of the model (hold_insignificant_scales).
+using ScaleGroupsHeld = std::array<bool, 2>;
+constexpr std::array<int, 2> kScaleGroupState = {15, 18};
+
+// prior_std with the held scale-factor groups held.
+ErrorVector held_prior(const AdjustConfig &config, const ScaleGroupsHeld &held) {
+    ErrorVector s = prior_std(config);
+    const ErrorVector u = state_units();
+    for (std::size_t g = 0; g < held.size(); ++g) {
+        if (held[g]) {
+            const int i = kScaleGroupState[g];
+            s.segment<3>(i) = 1e-3 * u.segment<3>(i);
+        }
+    }
+    return s;
+}
+
+// Model selection for the scale factors, by Akaike's rule (Akaike 1974): a group of k
+// parameters lowers the expected error of the solution only when its non-centrality exceeds
+// k, i.e. when the Wald statistic T = s^T P^-1 s of its smoothed estimate s (covariance P)
+// exceeds 2k. A navigation-grade IMU's scale factors, a few ppm, are not seen over a few turns;
+// estimated all the same, their noise (tens of ppm) turns every heading change into a heading
+// error. Groups below the rule are held at zero (and their nominal set to zero in est);
+// returns whether any was.
+bool hold_insignificant_scales(const Node &first, Estimate &est, ScaleGroupsHeld &held) {
+    const ErrorVector u = state_units();
+    bool any = false;
+    for (std::size_t g = 0; g < held.size(); ++g) {
+        const int i = kScaleGroupState[g];
+        Eigen::Vector3d &nominal = g == 0 ? est.errors.accel_scale : est.errors.gyro_scale;
+        // the truth's estimate is the nominal minus its smoothed error (nominal already moved by it)
+        const Eigen::Vector3d s = nominal.cwiseQuotient(u.segment<3>(i));
+        const Eigen::Matrix3d P = first.P_s.block<3, 3>(i, i);
+        const double T = s.dot(P.ldlt().solve(s));
+        if (!held[g] && T < 2.0 * 3.0) {
+            held[g] = true;
+            nominal.setZero();
+            any = true;
+        }
+    }
+    return any;
 }
 
 ErrorMatrix scaled_transition(const ErrorMatrix &Phi, const ErrorVector &u) {
@@ -97,11 +142,13 @@ Observation make_observation(const SmootherSetup &s, std::size_t j, const nav::N
     const double scale = s.config.dgps_std_scale;
     Observation o;
     o.dgps = j;
+    o.fixed = fix.fix_type == 4; // geotraj.dgps_t FIX_FIXED
     // antenna = p + C_bn l: with p_true = p - dp and C_true = (I - [psi x]) C_bn,
     // antenna_true - antenna = -dp + [(C_bn l) x] psi
     o.y.head<3>() = position_difference_ned(fix.pos, nav::lever_arm_position(x.pos, C, l_b));
     o.H.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
     o.H.block<3, 3>(0, 6) = nav::skew(C * l_b);
+    o.H.block<3, 3>(0, kDgpsErrorStates).setIdentity(); // the fix errs by its correlated error too
     o.var.head<3>() = (scale * fix.std_ned_m).cwiseAbs2();
     if (fix.has_velocity && s.config.use_dgps_velocity) {
         o.dim = 6;
@@ -147,7 +194,7 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
             if (!arc.after_break) {
                 start.shift.head<9>() = state_difference(x0, prev_end);
             }
-            start.shift.tail<12>() =
+            start.shift.segment<12>(kSensorErrorStates) =
                 arc_sensor_errors(s.estimate, s.layout, ki) - arc_sensor_errors(s.estimate, s.layout, ki - 1);
             start.gap_s = static_cast<double>(arc.start_utime - s.arcs[k - 1].end_utime) * 1e-6;
         }
@@ -207,7 +254,7 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
                 ns.gravity_mps2 = nav::normal_gravity(ins.nav.pos.lat_rad, ins.nav.pos.h_m);
                 const nav::Radii r = nav::radii(ins.nav.pos.lat_rad);
                 ns.radius_m = std::sqrt(r.M_m * r.N_m) + ins.nav.pos.h_m;
-                const ErrorTransition t = error_transition(ns);
+                const ErrorTransition t = error_transition(ns, s.config.dgps_correlation_time_s);
                 Step st;
                 st.end_utime = sample.utime;
                 st.Phi = scaled_transition(t.Phi, u);
@@ -231,6 +278,15 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
     }
 }
 
+// At most as many nodes as walk makes: one per DGPS epoch, one per second, two per arc.
+std::size_t node_count_bound(const SmootherSetup &s) {
+    if (s.input.imu.empty()) {
+        return 0;
+    }
+    const double span_s = static_cast<double>(s.input.imu.back().utime - s.input.imu.front().utime) * 1e-6;
+    return s.input.dgps.size() + static_cast<std::size_t>(span_s / kNodeInterval_s) + 2 * s.arcs.size() + 2;
+}
+
 // Pass 1: the nodes with their transitions and observations.
 struct NodeBuilder {
     const AdjustConfig &config;
@@ -244,19 +300,33 @@ struct NodeBuilder {
     void start(const nav::NavState &) {}
     void sample(const nav::NavState &) {}
     void step(const Step &st) {
-        // over the interval: Phi <- Phi_s Phi, Q <- Phi_s Q Phi_s^T + Q_s
-        Phi = st.Phi * Phi;
-        for (int g = 0; g < kNoiseGroups; ++g) {
-            auto &q = Q[static_cast<std::size_t>(g)];
-            q = st.Phi * q * st.Phi.transpose() + st.Q[static_cast<std::size_t>(g)];
+        // over the interval: Phi <- Phi_s Phi, Q <- Phi_s Q Phi_s^T + Q_s, by blocks: the
+        // navigation states and biases (the first 15) move with everything before them and the
+        // scale factors, the scale factors stay, the DGPS errors only decay (error_dynamics.hpp)
+        constexpr int kNb = 15;
+        const auto A = st.Phi.topLeftCorner<kNb, kNb>();
+        Phi.topRightCorner<kNb, 9>() = A * Phi.topRightCorner<kNb, 9>() + st.Phi.topRightCorner<kNb, 9>();
+        Phi.topLeftCorner<kNb, kNb>() = A * Phi.topLeftCorner<kNb, kNb>();
+        const double d = st.Phi(kDgpsErrorStates, kDgpsErrorStates);
+        Phi.bottomRightCorner<3, 3>() *= d;
+        for (int g = 0; g <= kGyroBiasWalk; ++g) {
+            auto q = Q[static_cast<std::size_t>(g)].topLeftCorner<kNb, kNb>();
+            q = A * q * A.transpose() + st.Q[static_cast<std::size_t>(g)].topLeftCorner<kNb, kNb>();
         }
-        Q_fixed = st.Phi * Q_fixed * st.Phi.transpose() + st.Q_fixed;
+        for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
+            auto q = Q[static_cast<std::size_t>(g)].bottomRightCorner<3, 3>();
+            q = d * d * q + st.Q[static_cast<std::size_t>(g)].bottomRightCorner<3, 3>();
+        }
+        if (st.Q_fixed.any() || Q_fixed.any()) { // bridged samples only: their noise is in the navigation states
+            auto q = Q_fixed.topLeftCorner<kNb, kNb>();
+            q = A * q * A.transpose() + st.Q_fixed.topLeftCorner<kNb, kNb>();
+        }
     }
     void node(const WalkNode &w) {
         if (w.kind != NodeKind::Step) {
             arc_start.push_back(nodes.size());
         }
-        Node n;
+        Node &n = nodes.emplace_back();
         n.kind = w.kind;
         n.utime = w.utime;
         n.obs = w.obs;
@@ -275,8 +345,17 @@ struct NodeBuilder {
                 const double unit = state_units()[r];
                 n.Q[static_cast<std::size_t>(g)].block<3, 3>(r, r).diagonal().setConstant(w.gap_s / (unit * unit));
             }
+            // and so do the DGPS errors: the Gauss-Markov process over the gap, exactly
+            const double tau = config.dgps_correlation_time_s, decay = std::exp(-w.gap_s / tau);
+            const double unit = state_units()[kDgpsErrorStates];
+            const double per_density = 0.5 * tau * (1.0 - decay * decay) / (unit * unit);
+            n.Phi.block<3, 3>(kDgpsErrorStates, kDgpsErrorStates).diagonal().setConstant(decay);
+            n.Q[kDgpsHorizontalWalk]
+                .block<2, 2>(kDgpsErrorStates, kDgpsErrorStates)
+                .diagonal()
+                .setConstant(per_density);
+            n.Q[kDgpsVerticalWalk](kDgpsErrorStates + 2, kDgpsErrorStates + 2) = per_density;
         }
-        nodes.push_back(std::move(n));
         Phi.setIdentity();
         for (auto &q : Q) {
             q.setZero();
@@ -436,7 +515,7 @@ double relinearize(const std::vector<Node> &nodes, const std::vector<std::size_t
         const ErrorVector dx = first.z_s.cwiseProduct(u);
         est.errors.accel_scale -= dx.segment<3>(15);
         est.errors.gyro_scale -= dx.segment<3>(18);
-        for (int i = 15; i < kErrorStates; ++i) {
+        for (int i = 15; i < kDgpsErrorStates; ++i) {
             largest = std::max(largest, ratio(first, i));
         }
     }
@@ -455,17 +534,23 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     SmootherResult r;
     Estimate est = setup.estimate;
     std::vector<Node> nodes;
+    double prev_correction = 1e300;
+    ScaleGroupsHeld held{};
+    bool scales_selected = false;
     for (int pass = 1;; ++pass) {
         const SmootherSetup current{
             setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
         NodeBuilder builder{config, setup.arcs, {}, {}};
+        builder.nodes.reserve(node_count_bound(setup));
         walk(current, builder);
         nodes = std::move(builder.nodes);
 
         FilterSettings fs;
         // the sensor-error prior is about zero: its error is the nominal value
-        fs.prior_z.tail<12>() = arc_sensor_errors(est, setup.layout, 0).cwiseQuotient(u.tail<12>());
-        fs.prior_P = prior_std(config).cwiseQuotient(u).cwiseAbs2().asDiagonal();
+        fs.prior_z.segment<12>(kSensorErrorStates) =
+            arc_sensor_errors(est, setup.layout, 0).cwiseQuotient(u.segment<12>(kSensorErrorStates));
+        fs.dgps_tau_s = config.dgps_correlation_time_s;
+        fs.prior_P = held_prior(config, held).cwiseQuotient(u).cwiseAbs2().asDiagonal();
         if (config.noise_model == NoiseModelMode::Estimate && pass <= kNoiseEstimatePasses) {
             // While the model is estimated only gross errors are rejected (a wrong start would
             // otherwise reject the very epochs that show it is wrong).
@@ -479,20 +564,53 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         }
         fs.q = model.q;
         fs.r = model.r;
+        // While the nominal is far from the solution (the run before moved it by more than its
+        // std) the innovations measure the linearization, not blunders: only gross errors are
+        // rejected then, and the epochs are tested at outlier_alpha once the nominal is close.
         const bool test = config.max_rejection_rounds > 0;
-        fs.crit3 = test ? chi2_quantile(1.0 - config.outlier_alpha, 3.0) : 0.0;
-        fs.crit6 = test ? chi2_quantile(1.0 - config.outlier_alpha, 6.0) : 0.0;
-        filter_nodes(nodes, fs);
-        smooth_nodes(nodes);
+        auto run = [&](double alpha) {
+            fs.crit3 = test ? chi2_quantile(1.0 - alpha, 3.0) : 0.0;
+            fs.crit6 = test ? chi2_quantile(1.0 - alpha, 6.0) : 0.0;
+            filter_nodes(nodes, fs);
+            smooth_nodes(nodes);
+        };
+        const bool far = prev_correction > 1.0;
+        run(far ? kGrossErrorAlpha : config.outlier_alpha);
         r.relinearizations = pass;
         Estimate next = est;
         r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, next);
-        if (r.largest_correction < kRelinearizeBelow || pass == kMaxRelinearizations) {
+        if (far && r.largest_correction < kRelinearizeBelow) {
+            run(config.outlier_alpha); // close after all: the same nodes, tested
+            next = est;
+            r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, next);
+        }
+        bool model_changed = false;
+        if (!scales_selected && r.largest_correction < 1.0 && sensor_errors >= 12) {
+            scales_selected = true; // once the nominal is close, so that the estimates mean something
+            model_changed = hold_insignificant_scales(nodes.front(), next, held);
+        }
+        if ((r.largest_correction < kRelinearizeBelow && !model_changed) || pass == kMaxRelinearizations) {
             break;
         }
+        prev_correction = r.largest_correction;
         est = std::move(next);
     }
     r.noise = model;
+    if (sensor_errors >= 12) {
+        // the nominal est is the last run's; its smoothed correction is below 0.1 std
+        const ErrorVector err = nodes.front().z_s.cwiseProduct(u);
+        const ErrorVector sd = nodes.front().P_s.diagonal().cwiseSqrt().cwiseProduct(u);
+        r.scale_factors << est.errors.accel_scale - err.segment<3>(15), est.errors.gyro_scale - err.segment<3>(18);
+        for (std::size_t g = 0; g < held.size(); ++g) {
+            const int i = 3 * static_cast<int>(g);
+            r.scale_factor_std.segment<3>(i) = sd.segment<3>(kScaleGroupState[g]);
+            if (held[g]) {
+                r.scale_factors.segment<3>(i).setZero();
+                r.scale_factor_std.segment<3>(i).setZero();
+            }
+        }
+        r.scales_held = held;
+    }
     const NoiseDensities q = model.q;
     const SmootherSetup final_setup{
         setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
@@ -510,7 +628,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 Q = -Q;
             }
             for (int i = 0; i < d; ++i) {
-                Q(i, i) += o.var[i] * model.r[static_cast<std::size_t>(dgps_group(i))];
+                Q(i, i) += o.var[i] * model.r[static_cast<std::size_t>(dgps_group(i, o.fixed))];
             }
             DgpsResidual res;
             res.utime = setup.input.dgps[o.dgps].utime;

@@ -27,6 +27,9 @@
 // is wide, so the result depends on the data, not on the least-squares solution it is
 // linearized about. At an arc join the nominal jumps from arc k's end to arc k+1's start;
 // the error state is moved by the same difference, so the corrected trajectory is continuous.
+// The DGPS fixes err by white noise (their std) and by a time-correlated part carried as three
+// more states (error_dynamics.hpp). Once the nominal is close, a scale-factor group the data do
+// not show (Akaike's rule on its Wald statistic) is held at zero for the runs that follow.
 // The nominal is then moved to the smoothed solution (arc initial values, per-arc biases, scale
 // factors) and the smoother run again while that moves any of them by more than 0.1 std: an
 // iterated smoother (Gelb 1974 §6.1), which makes the result independent of how well the
@@ -49,6 +52,7 @@
 #include "service/adjust/problem.hpp"
 #include "service/adjust/result.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -78,8 +82,13 @@ struct SmootherResult {
     NoiseModelStd noise_std; // its std when estimated
     int noise_iterations = 0;
     bool noise_converged = false;
-    int relinearizations = 0;        // smoother runs, each about the nominal the one before smoothed
-    double largest_correction = 0.0; // of the last run, in std: below 0.1 when the runs converged
+    // The scale factors (accelerometer x y z, gyro x y z) as the smoother estimated them, with
+    // their std; a group held at zero (Akaike's rule, smoother.cpp) has std 0.
+    Eigen::Matrix<double, 6, 1> scale_factors = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> scale_factor_std = Eigen::Matrix<double, 6, 1>::Zero();
+    std::array<bool, 2> scales_held{}; // accelerometer, gyro
+    int relinearizations = 0;          // smoother runs, each about the nominal the one before smoothed
+    double largest_correction = 0.0;   // of the last run, in std: below 0.1 when the runs converged
 };
 
 // Throws AdjustError when the smoother cannot run (an innovation covariance that is not

@@ -9,11 +9,19 @@ namespace geotraj::adjust {
 ErrorVector state_units() {
     ErrorVector u;
     u << 1, 1, 1, 1e-2, 1e-2, 1e-2, 1e-5, 1e-5, 1e-5, 1e-4, 1e-4, 1e-4, 1e-7, 1e-7, 1e-7, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4,
-        1e-4;
+        1e-4, 1e-2, 1e-2, 1e-2;
     return u;
 }
 
-int dgps_group(int component) { return component < 2 ? kHorizontal : component == 2 ? kVertical : kVelocity; }
+int dgps_group(int component, bool fixed) {
+    if (component > 2) {
+        return kVelocity;
+    }
+    if (fixed) {
+        return component < 2 ? kHorizontal : kVertical;
+    }
+    return component < 2 ? kHorizontalNotFixed : kVerticalNotFixed;
+}
 
 ErrorMatrix combined_noise(const std::array<ErrorMatrix, kNoiseGroups> &Q, const ErrorMatrix &Q_fixed,
                            const NoiseDensities &q) {
@@ -28,10 +36,20 @@ ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) { return combi
 
 ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); }
 
+Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s) {
+    const double unit = state_units()[kDgpsErrorStates];
+    const double h = q[kDgpsHorizontalWalk] * tau_s / 2.0, v = q[kDgpsVerticalWalk] * tau_s / 2.0;
+    // a held (zero) process keeps a std of 1e-3 of the unit, as held sensor errors do
+    return Eigen::Vector3d(h, h, v).cwiseMax(1e-6 * unit * unit) / (unit * unit);
+}
+
 double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) {
     double log_likelihood = 0.0;
     ErrorVector z = fs.prior_z;
     ErrorMatrix P = fs.prior_P;
+    P.block<3, kErrorStates>(kDgpsErrorStates, 0).setZero();
+    P.block<kErrorStates, 3>(0, kDgpsErrorStates).setZero();
+    P.block<3, 3>(kDgpsErrorStates, kDgpsErrorStates).diagonal() = dgps_prior_variance(fs.q, fs.dgps_tau_s);
     for (std::size_t k = 0; k < nodes.size(); ++k) {
         Node &n = nodes[k];
         if (k > 0) {
@@ -45,7 +63,7 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) {
             const Eigen::MatrixXd H = o.H.topRows(d);
             Eigen::VectorXd var(d);
             for (int i = 0; i < d; ++i) {
-                var[i] = o.var[i] * fs.r[static_cast<std::size_t>(dgps_group(i))];
+                var[i] = o.var[i] * fs.r[static_cast<std::size_t>(dgps_group(i, o.fixed))];
             }
             const Eigen::MatrixXd PHt = P * H.transpose();
             Eigen::MatrixXd S = H * PHt;

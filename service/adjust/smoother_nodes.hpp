@@ -23,12 +23,13 @@ using Matrix6xE = Eigen::Matrix<double, 6, kErrorStates>;
 // The smoother works on z = D^-1 x, D = diag(units), so that the variances of well-determined
 // states are of one order instead of spanning 1e-16 (rad/s)^2 to 1e2 m^2: position m,
 // velocity cm/s, attitude 1e-5 rad, accelerometer bias 1e-4 m/s^2, gyro bias 1e-7 rad/s, scale
-// factors 1e-4 (the perturbation sizes of unknowns.hpp). Wide priors and held states still
+// factors 1e-4 (the perturbation sizes of unknowns.hpp), DGPS errors cm. Wide priors and held states still
 // span many orders; the factorizations are LDLT and LLT with the Joseph-form update.
 ErrorVector state_units();
 
-// The DGPS variance group (noise_model.hpp) of an observation component.
-int dgps_group(int component); // 0..5 of an observation: N, E, D, vN, vE, vD
+// The DGPS variance group (noise_model.hpp) of an observation component (0..5: N, E, D, vN,
+// vE, vD) of a fix with fixed ambiguities or not.
+int dgps_group(int component, bool fixed);
 
 // One DGPS epoch as the filter uses it: y = observed minus nominal antenna position (and
 // velocity), NED, y = H z + e, e ~ N(0, diag(var) times the group factors).
@@ -38,7 +39,8 @@ struct Observation {
     Matrix6xE H = Matrix6xE::Zero();
     Vector6d y = Vector6d::Zero();
     Vector6d var = Vector6d::Ones();
-    double T = 0.0; // nu^T S^-1 nu of the innovation
+    bool fixed = true; // FIX_FIXED (the variance groups, dgps_group)
+    double T = 0.0;    // nu^T S^-1 nu of the innovation
     bool rejected = false;
 };
 
@@ -77,13 +79,18 @@ ErrorMatrix process_noise(const Node &n, const NoiseDensities &q);
 ErrorMatrix symmetric(const ErrorMatrix &P);
 
 struct FilterSettings {
-    ErrorVector prior_z = ErrorVector::Zero(); // at the first node
-    ErrorMatrix prior_P = ErrorMatrix::Identity();
+    ErrorVector prior_z = ErrorVector::Zero();     // at the first node
+    ErrorMatrix prior_P = ErrorMatrix::Identity(); // its DGPS-error block is set from q (dgps_prior)
+    double dgps_tau_s = 60.0;                      // correlation time of the DGPS errors
     NoiseDensities q{};
-    DgpsFactors r{1.0, 1.0, 1.0};
+    DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0};
     double crit3 = 0.0; // innovation test: reject when T exceeds (0 = no test)
     double crit6 = 0.0;
 };
+
+// The stationary variance of each DGPS error state, q tau / 2 (Gelb 1974 eq. 3.8-6), in the
+// scaled units: the prior at the first node.
+Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s);
 
 // The forward Kalman filter over the nodes (Joseph-form update; Groves 2013 eq. 3.15-3.24),
 // with the innovation test of every DGPS epoch. Returns the log-likelihood of the accepted

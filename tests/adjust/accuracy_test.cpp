@@ -60,7 +60,7 @@ TEST(AdjustAccuracy, S1PaperFormulationOneArc) {
         const double truth = nav::imu_error_param(f.imu.report.errors, m);
         const auto &p = r.parameters[static_cast<std::size_t>(m)];
         const double err = std::abs(p.value - truth);
-        EXPECT_TRUE(err <= 3.0 * p.std || err <= 0.05 * std::abs(truth)) << p.name << " " << p.value << " vs " << truth;
+        EXPECT_LE(err, 3.0 * p.std) << p.name << " " << p.value << " vs " << truth;
     }
 }
 
@@ -124,8 +124,9 @@ void expect_s2_accuracy(const test::Accuracy &a) {
     EXPECT_LE(a.rpy_rms_deg.x(), 0.002);
     EXPECT_LE(a.rpy_rms_deg.y(), 0.002);
     EXPECT_LE(a.rpy_rms_deg.z(), 0.005);
-    EXPECT_GE(a.normalized_rms, 0.5);
-    EXPECT_LE(a.normalized_rms, 2.0);
+    // honest std: the noise model (estimated) is the simulator's
+    EXPECT_GE(a.normalized_rms, 0.7);
+    EXPECT_LE(a.normalized_rms, 1.4);
 }
 
 class NavigationFlight : public ::testing::Test {
@@ -164,10 +165,13 @@ TEST_F(NavigationFlight, SmootherRemovesTheSeamsAtArcJoins) {
     EXPECT_LE(s.max_position_std_step_m, 1e-3);
 }
 
-// The arc-length table on S2's data (the least-squares stage alone).
+// The arc-length table on S2's data (the least-squares stage alone): arcs of up to a minute
+// follow the IMU noise (S2's figures), longer ones cannot (the default arc of 60 s is the
+// longest that does).
 TEST_F(NavigationFlight, ArcLengthTable) {
     std::printf("arc length | pos RMS m | vel RMS m/s | roll/pitch/yaw RMS deg | RMS(err/std) | time s\n");
-    for (double arc : {0.0, 300.0, 60.0, 30.0, 10.0}) {
+    double pos_rms_60 = 0.0;
+    for (double arc : {60.0, 30.0, 10.0, 300.0, 0.0}) {
         adjust::AdjustConfig cfg = navigation_config();
         cfg.arc_length_s = arc;
         cfg.max_rejection_rounds = 0;
@@ -184,7 +188,12 @@ TEST_F(NavigationFlight, ArcLengthTable) {
                     r.summary.processing_time_s);
         std::fflush(stdout);
         if (arc == 60.0) {
+            pos_rms_60 = a.pos_rms_m;
+        }
+        if (arc > 0.0 && arc <= 60.0) {
             expect_s2_accuracy(a);
+        } else {
+            EXPECT_GT(a.pos_rms_m, 2.0 * pos_rms_60) << "arc " << arc;
         }
     }
 }
@@ -345,8 +354,56 @@ TEST(AdjustAccuracy, S3TacticalMems) {
     EXPECT_LE(r.acc.rpy_rms_deg.x(), 0.03);
     EXPECT_LE(r.acc.rpy_rms_deg.y(), 0.03);
     EXPECT_LE(r.acc.rpy_rms_deg.z(), 0.2);
-    EXPECT_GE(r.acc.normalized_rms, 0.5);
-    EXPECT_LE(r.acc.normalized_rms, 2.0);
+    EXPECT_GE(r.acc.normalized_rms, 0.7);
+    EXPECT_LE(r.acc.normalized_rms, 1.4);
+}
+
+} // namespace
+
+namespace {
+
+// S8: DGPS errors correlated in time (a Gauss-Markov wander of 3/3/5 cm over 120 s on top of
+// 1/1/2 cm white noise, at 2 Hz), as carrier-phase positions are. Taken as white, the fixes
+// seem independent and the trajectory's std shrink with their number far below the wander;
+// with the correlated part in the noise model (estimated, the default) the std are honest.
+TEST(AdjustAccuracy, S8TimeCorrelatedDgpsErrors) {
+    sim::DgpsSimConfig d = dgps_1hz(82);
+    d.rate_hz = 2.0;
+    d.noise_std_ned_m = {0.01, 0.01, 0.02};
+    d.gm_sigma_ned_m = {0.03, 0.03, 0.05};
+    d.gm_tau_s = {120.0, 120.0, 120.0};
+    sim::ImuSimConfig imu = navigation_imu();
+    imu.seed = 81;
+    const Flight f = test::simulate_flight(test::survey_plan(1200.0, 3), imu, d);
+
+    adjust::AdjustConfig white = navigation_config();
+    white.noise_model = adjust::NoiseModelMode::Fixed;
+    white.dgps_correlated_std_m.setZero();
+    const Solved w = run(f, white, "S8 as white");
+    const Solved r = run(f, navigation_config(), "S8");
+    std::printf("S8: RMS(error/std) %.2f with the DGPS errors taken as white, %.2f with the correlated part "
+                "estimated\n",
+                w.acc.normalized_rms, r.acc.normalized_rms);
+    EXPECT_GT(w.acc.normalized_rms, 1.4); // the test sees the dishonest std where they are
+    EXPECT_TRUE(r.result.summary.converged);
+    EXPECT_GE(r.acc.normalized_rms, 0.7);
+    EXPECT_LE(r.acc.normalized_rms, 1.4);
+    EXPECT_GE(r.result.summary.sigma0, 0.9);
+    EXPECT_LE(r.result.summary.sigma0, 1.1);
+    EXPECT_LE(r.result.summary.dgps_rejected, 0.005 * r.result.summary.dgps_epochs);
+    // The noise model found: the walk 2 sigma^2 / tau of the simulated wander, shown as the std
+    // at the engine's correlation time, 0.03 sqrt(60 / 120) m horizontally; the fixes' std
+    // (white and correlated parts combined, sqrt(0.01^2 + 0.03^2)) scaled to their white part.
+    double correlated_h = 0.0, white_h = 0.0;
+    for (const auto &p : r.result.summary.noise) {
+        correlated_h = p.name == "dgps_correlated_std_horizontal" ? p.value : correlated_h;
+        white_h = p.name == "dgps_std_factor_horizontal" ? p.value : white_h;
+    }
+    EXPECT_NEAR(correlated_h, 0.03 * std::sqrt(60.0 / 120.0), 0.2 * 0.0212);
+    EXPECT_NEAR(white_h, 0.01 / std::hypot(0.01, 0.03), 0.05 * 0.316);
+    // the wander itself cannot be told from the trajectory: the error is that of the fixes'
+    // correlated part, sqrt(2 * 0.03^2 + 0.05^2) = 0.066 m in 3D, and not more
+    EXPECT_LE(r.acc.pos_rms_m, 0.066 * 1.3);
 }
 
 } // namespace

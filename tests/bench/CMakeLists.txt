@@ -38,3 +38,9 @@ geotraj_target_settings(ingest_bench)
 target_compile_definitions(ingest_bench PRIVATE GEOTRAJD_PATH="$<TARGET_FILE:geotrajd>" GEOTRAJ_EXE="$<TARGET_FILE:geotraj>"
                                                 LCM_LOGPLAYER_PATH="${LCM_LOGPLAYER}")
 add_dependencies(ingest_bench geotrajd geotraj)
+
+# The smoother against the least-squares stage alone over noise realizations of S2 (by hand).
+add_executable(smoother_seeds_bench smoother_seeds_bench.cpp)
+target_include_directories(smoother_seeds_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(smoother_seeds_bench PRIVATE geotraj_test_scenario)
+geotraj_target_settings(smoother_seeds_bench)

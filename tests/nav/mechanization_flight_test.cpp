@@ -1,6 +1,7 @@
 // The mechanization on the project's own noise-free simulated survey flight: 10 minutes,
-// two 180-deg turns, 200 Hz, started from the true state. Both schemes are measured; the
-// default must stay below 2 cm, 2 mm/s and 1e-5 rad.
+// two 180-deg turns, 200 Hz, started from the true state. Both schemes are measured and held
+// to three times what they reach (the default at the level of rounding, the paper's eq. 5-6
+// at its few centimetres): a lost correction term of either shows at once.
 #include "service/nav/mechanization.hpp"
 #include "service/sim/imu_simulator.hpp"
 #include "service/sim/reference_trajectory.hpp"
@@ -53,9 +54,13 @@ TEST(MechanizationFlight, TenMinuteSurveyFlightPerfectImu) {
         std::printf("10-min flight, 200 Hz, %-14s: max pos %.3g m, vel %.3g m/s, att %.3g rad\n",
                     scheme == Scheme::TwoSample ? "two-sample" : "paper eq. 5-6", m.pos_m, m.vel_mps, m.att_rad);
         if (scheme == Scheme::TwoSample) {
-            EXPECT_LT(m.pos_m, 0.02);
-            EXPECT_LT(m.vel_mps, 0.002);
-            EXPECT_LT(m.att_rad, 1e-5);
+            EXPECT_LT(m.pos_m, 3e-5);
+            EXPECT_LT(m.vel_mps, 4e-8);
+            EXPECT_LT(m.att_rad, 6e-11);
+        } else {
+            EXPECT_LT(m.pos_m, 0.12);
+            EXPECT_LT(m.vel_mps, 4e-4);
+            EXPECT_LT(m.att_rad, 1.7e-7);
         }
     }
 }

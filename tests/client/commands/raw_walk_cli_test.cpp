@@ -34,8 +34,11 @@ const std::string kWalk = std::string(GEOTRAJ_SHARED_DATA) + "/real/rtk-walk-082
 // ~600 deg/h gyro bias and the 1.2 % excess of |f|, 10-s arcs (a hand-held MEMS), no outlier
 // rejection (the float fixes' heights sit 0.22 m low with the fixes' 1 cm std: the w-test would
 // cycle through them), no DGPS velocities (NAV-PVT's lag its positions by 0.13 s; gnss.txt has
-// none); the lever arm of the README.
+// none); the lever arm of the README. The noise model fixed: a KF-GINS GNSS text file has no
+// fix quality (its fixes count as fixed) while the .pos file marks 187 float epochs, whose std
+// factors an estimated noise model holds apart from the fixed fixes' (noise_model.hpp).
 const char *kEngine = "sensor_errors: bias\n"
+                      "noise_model: fixed\n"
                       "arc_length_s: 10\n"
                       "arw_deg_per_sqrt_h: 0.92\n"
                       "vrw_mps_per_sqrt_h: 0.164\n"
