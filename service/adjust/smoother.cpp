@@ -540,7 +540,8 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     for (int pass = 1;; ++pass) {
         const SmootherSetup current{
             setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
-        NodeBuilder builder{config, setup.arcs, {}, {}};
+        NodeBuilder builder{config, setup.arcs, std::move(nodes), {}};
+        builder.nodes.clear(); // the last run's storage, its pages already mapped
         builder.nodes.reserve(node_count_bound(setup));
         walk(current, builder);
         nodes = std::move(builder.nodes);
@@ -579,8 +580,8 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         r.relinearizations = pass;
         Estimate next = est;
         r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, next);
-        if (far && r.largest_correction < kRelinearizeBelow) {
-            run(config.outlier_alpha); // close after all: the same nodes, tested
+        if (far && r.largest_correction < 1.0) {
+            run(config.outlier_alpha); // close now: the same nodes, tested
             next = est;
             r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, next);
         }

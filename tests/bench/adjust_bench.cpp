@@ -58,6 +58,9 @@ void BM_AdjustOneHour200Hz(benchmark::State &state) {
     state.counters["mechanization_share"] = s.mechanization_time_s / s.processing_time_s;
     state.counters["solve_share"] = s.solve_time_s / s.processing_time_s;
     state.counters["peak_rss_MiB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
+    state.counters["smoother_s"] = s.smoother_time_s;
+    state.counters["smoother_runs"] = s.smoother_runs;
+    state.counters["noise_steps"] = s.noise_iterations;
 }
 BENCHMARK(BM_AdjustOneHour200Hz)->Unit(benchmark::kSecond)->Iterations(1);
 
