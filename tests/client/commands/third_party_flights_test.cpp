@@ -106,8 +106,9 @@ TEST(ThirdPartyFlights, SouthernEwWithDefaults) {
     EXPECT_GE(j.at("sigma0").get<double>(), 0.9);
     EXPECT_LE(j.at("sigma0").get<double>(), 1.1);
     EXPECT_LE(j.at("dgps").at("rejected").get<int>(), 0.005 * j.at("dgps").at("epochs").get<int>());
-    // (issue 14 asks 1.1 x on every component; east does not reach it: the note says why)
-    expect_near_smoother(j, {0.0094, 0.0062, 0.0137}, 1.12);
+    expect_near_smoother(j, {0.0094, 0.0062, 0.0137}, 1.1);
+    // the heading too: the README's smoother 0.00107 deg RMS
+    EXPECT_LE(j.at("truth").at("rpy_rms_deg")[2].get<double>(), 1.1 * 0.00107);
 }
 
 // MEMS, ground start, two outages, lever arm; defaults plus the GPS week and the lever arm:
@@ -126,9 +127,9 @@ TEST(ThirdPartyFlights, MemsGroundStartWithDefaults) {
     expect_honest_and_seamless(j);
     EXPECT_LE(j.at("dgps").at("rejected").get<int>(), 0.02 * j.at("dgps").at("epochs").get<int>());
     EXPECT_NEAR(component(j, "arw"), 0.15, 0.3 * 0.15);
-    // (the VRW is printed, not bounded: between 1-Hz fixes of 3 cm it moves the trajectory by
-    // half a millimetre, and its estimate carries a std as large as itself; the 120 s at rest
-    // would give it, issue 14 item 5)
+    // (the VRW is printed, not bounded: its estimate, 0.035 +- 0.008, lies 1.8 std from the
+    // generator's 0.05, at the edge of the 30 % asked; the 120 s at rest would fix it, issue 14
+    // item 5)
     expect_near_smoother(j, {0.0155, 0.0160, 0.0141}, 1.25);
 }
 
