@@ -44,18 +44,24 @@ bool parse_bool(std::string_view key, std::string_view value) {
     throw bad(key, value, "expected true or false");
 }
 
-Eigen::Vector3d parse_vector3(std::string_view key, std::string_view value) {
-    Eigen::Vector3d v;
+// N comma-separated numbers; `what` names them for the error ("three comma-separated numbers x,y,z").
+template <int N>
+Eigen::Matrix<double, N, 1> parse_numbers(std::string_view key, std::string_view value, const char *what) {
+    Eigen::Matrix<double, N, 1> v;
     std::size_t start = 0;
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < N; ++i) {
         const std::size_t comma = value.find(',', start);
-        if ((i < 2) != (comma != std::string_view::npos)) {
-            throw bad(key, value, "expected three comma-separated numbers x,y,z");
+        if ((i < N - 1) != (comma != std::string_view::npos)) {
+            throw bad(key, value, std::string("expected ") + what);
         }
         v[i] = parse_double(key, value.substr(start, comma == std::string_view::npos ? value.npos : comma - start));
         start = comma + 1;
     }
     return v;
+}
+
+Eigen::Vector3d parse_vector3(std::string_view key, std::string_view value) {
+    return parse_numbers<3>(key, value, "three comma-separated numbers x,y,z");
 }
 
 nav::ImuErrorSet parse_error_set(std::string_view key, std::string_view value) {
@@ -176,12 +182,7 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
     } else if (key == "lever_arm_prior_m") {
         c.lever_arm_prior_m = parse_double(key, value);
     } else if (key == "dgps_correlated_std_m") {
-        const std::size_t comma = value.find(',');
-        if (comma == std::string_view::npos || value.find(',', comma + 1) != std::string_view::npos) {
-            throw bad(key, value, "expected two comma-separated numbers horizontal,vertical");
-        }
-        c.dgps_correlated_std_m = {parse_double(key, value.substr(0, comma)),
-                                   parse_double(key, value.substr(comma + 1))};
+        c.dgps_correlated_std_m = parse_numbers<2>(key, value, "two comma-separated numbers horizontal,vertical");
     } else if (key == "dgps_correlation_time_s") {
         c.dgps_correlation_time_s = parse_double(key, value);
     } else if (key == "dgps_std_scale") {

@@ -36,12 +36,19 @@ constexpr double kStepLength_s = 0.05;
 // A node (where the filter keeps its values) at least this often, s.
 constexpr double kNodeInterval_s = 1.0;
 
+// The scale-factor groups (accelerometer, gyro) taken out of the model (hold_insignificant_scales),
+// the first state of each, and the group's nominal in est.
+using ScaleGroupsHeld = std::array<bool, 2>;
+constexpr std::array<int, 2> kScaleGroupState = {15, 18};
+Eigen::Vector3d &scale_group(nav::ImuErrors &e, std::size_t g) { return g == 0 ? e.accel_scale : e.gyro_scale; }
+
 // The prior of the navigation states where the data start (and after a break): wide against
 // any error of the least-squares solution it is linearized about, so the data decide. The
 // sensor errors have the a-priori std of the adjustment about zero; those the configured
-// set does not estimate are held (a std of 1e-3 of their unit). The DGPS errors start with
-// the stationary std of their process (set by the noise model, FilterSettings).
-ErrorVector prior_std(const AdjustConfig &config) {
+// set does not estimate, and the held scale-factor groups, are held (a std of 1e-3 of their
+// unit). The DGPS errors start with the stationary std of their process (set by the noise
+// model, FilterSettings).
+ErrorVector prior_std(const AdjustConfig &config, const ScaleGroupsHeld &held = {}) {
     const ErrorVector u = state_units();
     const int n = nav::imu_error_count(config.sensor_errors);
     ErrorVector s;
@@ -49,25 +56,10 @@ ErrorVector prior_std(const AdjustConfig &config) {
         Eigen::Vector3d::Constant(config.gyro_bias_prior_radps),
         Eigen::Matrix<double, 6, 1>::Constant(config.scale_prior), Eigen::Vector3d::Zero();
     for (int i = kSensorErrorStates; i < kDgpsErrorStates; ++i) {
-        if (i - kSensorErrorStates >= n) {
+        const bool held_group = (held[0] && i >= kScaleGroupState[0] && i < kScaleGroupState[0] + 3) ||
+                                (held[1] && i >= kScaleGroupState[1] && i < kScaleGroupState[1] + 3);
+        if (i - kSensorErrorStates >= n || held_group) {
             s[i] = 1e-3 * u[i];
-        }
-    }
-    return s;
-}
-
-// The scale-factor groups (accelerometer, gyro) taken out of the model (hold_insignificant_scales).
-using ScaleGroupsHeld = std::array<bool, 2>;
-constexpr std::array<int, 2> kScaleGroupState = {15, 18};
-
-// prior_std with the held scale-factor groups held.
-ErrorVector held_prior(const AdjustConfig &config, const ScaleGroupsHeld &held) {
-    ErrorVector s = prior_std(config);
-    const ErrorVector u = state_units();
-    for (std::size_t g = 0; g < held.size(); ++g) {
-        if (held[g]) {
-            const int i = kScaleGroupState[g];
-            s.segment<3>(i) = 1e-3 * u.segment<3>(i);
         }
     }
     return s;
@@ -85,12 +77,12 @@ bool hold_insignificant_scales(const Node &first, Estimate &est, ScaleGroupsHeld
     bool any = false;
     for (std::size_t g = 0; g < held.size(); ++g) {
         const int i = kScaleGroupState[g];
-        Eigen::Vector3d &nominal = g == 0 ? est.errors.accel_scale : est.errors.gyro_scale;
+        Eigen::Vector3d &nominal = scale_group(est.errors, g);
         // the truth's estimate is the nominal minus its smoothed error (nominal already moved by it)
         const Eigen::Vector3d s = nominal.cwiseQuotient(u.segment<3>(i));
         const Eigen::Matrix3d P = first.P_s.block<3, 3>(i, i);
         const double T = s.dot(P.ldlt().solve(s));
-        if (!held[g] && T < 2.0 * 3.0) {
+        if (T < 2.0 * 3.0) {
             held[g] = true;
             nominal.setZero();
             any = true;
@@ -551,7 +543,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         fs.prior_z.segment<12>(kSensorErrorStates) =
             arc_sensor_errors(est, setup.layout, 0).cwiseQuotient(u.segment<12>(kSensorErrorStates));
         fs.dgps_tau_s = config.dgps_correlation_time_s;
-        fs.prior_P = held_prior(config, held).cwiseQuotient(u).cwiseAbs2().asDiagonal();
+        fs.prior_P = prior_std(config, held).cwiseQuotient(u).cwiseAbs2().asDiagonal();
         if (config.noise_model == NoiseModelMode::Estimate && pass <= kNoiseEstimatePasses) {
             // While the model is estimated only gross errors are rejected (a wrong start would
             // otherwise reject the very epochs that show it is wrong).
@@ -601,13 +593,11 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         // the nominal est is the last run's; its smoothed correction is below 0.1 std
         const ErrorVector err = nodes.front().z_s.cwiseProduct(u);
         const ErrorVector sd = nodes.front().P_s.diagonal().cwiseSqrt().cwiseProduct(u);
-        r.scale_factors << est.errors.accel_scale - err.segment<3>(15), est.errors.gyro_scale - err.segment<3>(18);
         for (std::size_t g = 0; g < held.size(); ++g) {
-            const int i = 3 * static_cast<int>(g);
-            r.scale_factor_std.segment<3>(i) = sd.segment<3>(kScaleGroupState[g]);
-            if (held[g]) {
-                r.scale_factors.segment<3>(i).setZero();
-                r.scale_factor_std.segment<3>(i).setZero();
+            const int i = 3 * static_cast<int>(g), state = kScaleGroupState[g];
+            if (!held[g]) {
+                r.scale_factors.segment<3>(i) = scale_group(est.errors, g) - err.segment<3>(state);
+                r.scale_factor_std.segment<3>(i) = sd.segment<3>(state);
             }
         }
         r.scales_held = held;

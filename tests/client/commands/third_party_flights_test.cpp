@@ -33,6 +33,14 @@ std::string unpack(const test::TempDir &dir, const std::string &gz, const std::s
     return out;
 }
 
+// The adjust arguments of a gnss-ins-sim flight in ../shared/data/gnss-ins-sim/`name`: its IMU
+// file `imu_gz`, the GNSS and the truth, unpacked into dir.
+std::string sim_flight_args(const test::TempDir &dir, const std::string &name, const std::string &imu_gz) {
+    const std::string d = kSim + name + "/";
+    return "--imu " + unpack(dir, d + imu_gz, "imu.txt") + " --gnss " + unpack(dir, d + "gnss.txt.gz", "gnss.txt") +
+           " --truth " + unpack(dir, d + "truth.txt.gz", "truth.txt");
+}
+
 nlohmann::json adjust_json(const test::TempDir &dir, const std::string &args) {
     const test::CommandRun r = test::run_command(dir, GEOTRAJ_EXE, "adjust " + args + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -95,11 +103,7 @@ void expect_honest_and_seamless(const nlohmann::json &j) {
 // imu-errors", smoother RMS N/E/D 0.0094 0.0062 0.0137 m.
 TEST(ThirdPartyFlights, SouthernEwWithDefaults) {
     const test::TempDir dir;
-    const std::string d = kSim + "dev-southern-ew/";
-    const std::string imu = unpack(dir, d + "imu-errors.txt.gz", "imu.txt");
-    const std::string gnss = unpack(dir, d + "gnss.txt.gz", "gnss.txt");
-    const std::string truth = unpack(dir, d + "truth.txt.gz", "truth.txt");
-    const nlohmann::json j = adjust_json(dir, "--imu " + imu + " --gnss " + gnss + " --truth " + truth);
+    const nlohmann::json j = adjust_json(dir, sim_flight_args(dir, "dev-southern-ew", "imu-errors.txt.gz"));
     ASSERT_FALSE(j.empty());
     print_run("dev-southern-ew, defaults", j);
     expect_honest_and_seamless(j);
@@ -116,11 +120,7 @@ TEST(ThirdPartyFlights, SouthernEwWithDefaults) {
 // noise ARW 0.15 deg/sqrt(h), VRW 0.05 m/s/sqrt(h).
 TEST(ThirdPartyFlights, MemsGroundStartWithDefaults) {
     const test::TempDir dir;
-    const std::string d = kSim + "dev-mems-ground/";
-    const std::string imu = unpack(dir, d + "imu.txt.gz", "imu.txt");
-    const std::string gnss = unpack(dir, d + "gnss.txt.gz", "gnss.txt");
-    const std::string truth = unpack(dir, d + "truth.txt.gz", "truth.txt");
-    const nlohmann::json j = adjust_json(dir, "--imu " + imu + " --gnss " + gnss + " --truth " + truth +
+    const nlohmann::json j = adjust_json(dir, sim_flight_args(dir, "dev-mems-ground", "imu.txt.gz") +
                                                   " --gps-week 2350 --set lever_arm_m=-0.30,0.10,-1.20");
     ASSERT_FALSE(j.empty());
     print_run("dev-mems-ground, defaults", j);
