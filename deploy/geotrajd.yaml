@@ -73,6 +73,9 @@ engine:
   # estimated. 0,0 with noise_model fixed: white DGPS errors.
   dgps_correlated_std_m: 0.005,0.01
   dgps_correlation_time_s: 60
+  # Zero-velocity updates in the static periods (found from the IMU and the DGPS together): the
+  # velocity observed as zero with this std per axis, m/s, every second; 0 turns them off.
+  zupt_std_mps: 0.005
   # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
   # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.
   gnss_time_offset_ms: 0

@@ -12,6 +12,14 @@ namespace geotraj::client {
 
 namespace {
 
+double static_duration_s(const adjust::AdjustSummary &s) {
+    double total = 0.0;
+    for (const adjust::TimeSpan &p : s.static_periods) {
+        total += static_cast<double>(p.end_utime - p.begin_utime) * 1e-6;
+    }
+    return total;
+}
+
 constexpr double kRadpsToDegph = 180.0 / M_PI * 3600.0;
 constexpr double kDeg = M_PI / 180.0;
 
@@ -51,6 +59,11 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
         out += printf_string("imu mounting: sensor axes %s, then roll %g, pitch %g, yaw %g deg into body FRD (lever "
                              "arm, attitude and sensor errors are the body's)\n",
                              adjust::format_imu_axes(config.imu_mounting.axes_sb).c_str(), e.x(), e.y(), e.z());
+    }
+    if (!s.static_periods.empty()) {
+        out += printf_string("static periods: %zu, %.1f s in all; zero-velocity updates: %lld (%lld rejected)\n",
+                             s.static_periods.size(), static_duration_s(s), static_cast<long long>(s.zupt_used),
+                             static_cast<long long>(s.zupt_rejected));
     }
     out += printf_string("iterations: %d, converged: %s, rejection rounds: %d\n", s.iterations,
                          s.converged ? "yes" : "NO", s.rejection_rounds);
@@ -129,6 +142,14 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
     j["imu_mounting"] = {{"axes", adjust::format_imu_axes(config.imu_mounting.axes_sb)},
                          {"euler_deg", vector_json(config.imu_mounting.euler_rad / kDeg)}};
     j["alignment_method"] = s.alignment_method;
+    nlohmann::ordered_json spans = nlohmann::ordered_json::array();
+    for (const adjust::TimeSpan &p : s.static_periods) {
+        spans.push_back({p.begin_utime, p.end_utime});
+    }
+    j["static_periods"] = {{"spans_utime_us", spans},
+                           {"duration_s", static_duration_s(s)},
+                           {"zupt_used", s.zupt_used},
+                           {"zupt_rejected", s.zupt_rejected}};
     nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
     for (const adjust::ImuGap &g : s.imu_gaps) {
         gaps.push_back({{"after_utime_us", g.after_utime},

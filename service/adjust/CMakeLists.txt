@@ -7,6 +7,7 @@ add_library(geotraj_adjust
     arc_pass.cpp
     arcs.cpp
     continuity.cpp
+    dgps_track.cpp
     error_dynamics.cpp
     imu_mounting.cpp
     input_check.cpp
@@ -15,6 +16,7 @@ add_library(geotraj_adjust
     process_noise.cpp
     smoother.cpp
     smoother_nodes.cpp
+    static_periods.cpp
     statistics.cpp
     unknowns.cpp
 )

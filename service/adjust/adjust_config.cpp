@@ -115,6 +115,7 @@ std::vector<std::string> setting_keys() {
             "dgps_std_scale",
             "dgps_correlated_std_m",
             "dgps_correlation_time_s",
+            "zupt_std_mps",
             "dgps_std_scale_single",
             "dgps_std_scale_dgps",
             "dgps_std_scale_float",
@@ -185,6 +186,8 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.dgps_correlated_std_m = parse_numbers<2>(key, value, "two comma-separated numbers horizontal,vertical");
     } else if (key == "dgps_correlation_time_s") {
         c.dgps_correlation_time_s = parse_double(key, value);
+    } else if (key == "zupt_std_mps") {
+        c.zupt_std_mps = parse_double(key, value);
     } else if (key == "dgps_std_scale") {
         c.dgps_std_scale = parse_double(key, value);
     } else if (key == "dgps_std_scale_single") {
@@ -324,6 +327,8 @@ void validate(const AdjustConfig &c) {
     require(c.dgps_correlated_std_m.minCoeff() >= 0.0 && c.dgps_correlated_std_m.maxCoeff() < 100.0,
             "dgps_correlated_std_m must be two std in [0, 100) m");
     require(c.dgps_correlation_time_s > 0.0, "dgps_correlation_time_s must be positive");
+    require(c.zupt_std_mps >= 0.0 && c.zupt_std_mps < 10.0,
+            "zupt_std_mps must be in [0, 10) m/s (0: no zero-velocity updates)");
     require(!c.smoother || c.noise_model != NoiseModelMode::Estimate || c.dgps_correlated_std_m.minCoeff() > 0.0,
             "noise_model estimate starts from dgps_correlated_std_m: both must be positive (or set noise_model: "
             "fixed)");

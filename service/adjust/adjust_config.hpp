@@ -68,6 +68,11 @@ struct AdjustConfig {
     // taken as their white part. 0,0 makes the DGPS errors white.
     Eigen::Vector2d dgps_correlated_std_m{0.005, 0.01};
     double dgps_correlation_time_s = 60.0;
+    // Zero-velocity updates (smoother only): in the static periods (static_periods.hpp) the
+    // velocity is observed as zero with this std per axis, m/s, once per smoother node (at
+    // least every second); 0 turns them off. A vehicle at rest on its wheels or gear sways by
+    // millimetres in a second (wind, people, engines).
+    double zupt_std_mps = 0.005;
 
     // DGPS: multiply the given std by this factor; velocities used as observations if present.
     double dgps_std_scale = 1.0;

@@ -8,6 +8,7 @@
 #include "service/adjust/input_check.hpp"
 #include "service/adjust/normal_system.hpp"
 #include "service/adjust/smoother.hpp"
+#include "service/adjust/static_periods.hpp"
 #include "service/adjust/statistics.hpp"
 
 #include <Eigen/Cholesky>
@@ -508,8 +509,8 @@ std::vector<EstimatedParameter> noise_parameters(const NoiseModel &m, const Nois
     add("dgps_correlated_std_vertical", m.q[kDgpsVerticalWalk] * tau_d / 2.0, sd.q[kDgpsVerticalWalk] * tau_d / 2.0,
         1.0, "m");
     const std::array<const char *, kDgpsGroups> names = {
-        "dgps_std_factor_horizontal", "dgps_std_factor_vertical", "dgps_std_factor_velocity",
-        "dgps_std_factor_horizontal_not_fixed", "dgps_std_factor_vertical_not_fixed"};
+        "dgps_std_factor_horizontal",           "dgps_std_factor_vertical",           "dgps_std_factor_velocity",
+        "dgps_std_factor_horizontal_not_fixed", "dgps_std_factor_vertical_not_fixed", "zupt_std_factor"};
     for (std::size_t g = 0; g < kDgpsGroups; ++g) {
         if (sd.r_count[g] > 0 || (config.noise_model == NoiseModelMode::Fixed && g < kHorizontalNotFixed)) {
             add(names[g], m.r[g], sd.r[g], 1.0, "");
@@ -541,7 +542,8 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
                          const CancelCheck &cancelled) {
     const auto t_start = Clock::now();
     validate(config);
-    const PreparedInput in = prepare_input(input, config);
+    PreparedInput in = prepare_input(input, config);
+    in.static_periods = find_static_periods(in.imu, in.dgps, config.gyro_bias_prior_radps);
     std::vector<Arc> arcs = make_arcs(in, config.arc_length_s);
     Adjuster adj(in, config, arcs, log, cancelled);
     const UnknownLayout &layout = adj.layout();
@@ -561,6 +563,7 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
 
     AdjustResult result;
     AdjustSummary &sum = result.summary;
+    sum.static_periods = in.static_periods;
     Estimate est;
     est.lever_arm_b = config.lever_arm_m;
     if (layout.arc_biases) {
@@ -572,7 +575,8 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
             sum.alignment_method = "given by the user";
             continue;
         }
-        const Alignment a = align_at(in.imu, stretch_fixes(in, arcs, k), arcs[k].start_utime, config.lever_arm_m);
+        const Alignment a =
+            align_at(in.imu, stretch_fixes(in, arcs, k), in.static_periods, arcs[k].start_utime, config.lever_arm_m);
         est.arc_initial.push_back(a.state);
         if (k == 0) {
             sum.alignment_method = a.method;
@@ -782,7 +786,7 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     result.sensor_errors = reported;
     result.lever_arm_m = est.lever_arm_b;
 
-    std::string scales_note;
+    std::string selection_note;
     if (config.smoother) {
         // The last stage: the trajectory, the residuals, their tests and sigma0 from the
         // smoother about the adjusted solution (smoother.hpp).
@@ -804,6 +808,8 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
         sum.noise_converged = sm.noise_converged;
         sum.noise = noise_parameters(sm.noise, sm.noise_std, config);
         sum.smoother_runs = sm.relinearizations;
+        sum.zupt_used = sm.zupt_used;
+        sum.zupt_rejected = sm.zupt_rejected;
         sum.smoother_largest_correction = sm.largest_correction;
         // The solution is the smoother's: it has converged when its relinearizations settled,
         // however the least-squares stage that started it ended.
@@ -816,13 +822,21 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
         result.noise_model = sm.noise;
         result.noise_model_std = sm.noise_std;
         // the scale factors as the smoother has them (held at zero when the data do not show them)
+        const char *walks[] = {"horizontal", "vertical"};
+        for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
+            if (sm.noise_held[static_cast<std::size_t>(g)]) {
+                selection_note +=
+                    std::string(selection_note.empty() ? "" : "; ") + "the " + walks[g - kDgpsHorizontalWalk] +
+                    " time-correlated DGPS error is held at its setting: the data do not show it (Akaike's rule)";
+            }
+        }
         if (nav::imu_error_count(config.sensor_errors) >= 12) {
             update_scale_factors(result, sm);
             const char *held[] = {"accelerometer", "gyro"};
             for (int g = 0; g < 2; ++g) {
                 if (sm.scales_held[static_cast<std::size_t>(g)]) {
-                    scales_note += std::string(scales_note.empty() ? "" : "; ") + "the " + held[g] +
-                                   " scale factors are held at zero: the data do not show them (Akaike's rule)";
+                    selection_note += std::string(selection_note.empty() ? "" : "; ") + "the " + held[g] +
+                                      " scale factors are held at zero: the data do not show them (Akaike's rule)";
                 }
             }
         }
@@ -845,8 +859,8 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
         note << "the smoother's relinearizations did not settle: the last moved the solution by "
              << sum.smoother_largest_correction << " std. ";
     }
-    if (!scales_note.empty()) {
-        note << scales_note << ". ";
+    if (!selection_note.empty()) {
+        note << selection_note << ". ";
     }
     note << describe_input(in);
     sum.message = note.str();

@@ -1,62 +1,32 @@
 #include "service/adjust/alignment.hpp"
 
 #include "service/adjust/adjust_error.hpp"
+#include "service/adjust/dgps_track.hpp"
 #include "service/adjust/unknowns.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
 #include "service/nav/lever_arm.hpp"
 #include "service/nav/time.hpp"
+#include "service/nav/wgs84.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <span>
 
 namespace geotraj::adjust {
 
 namespace {
 
-constexpr double kStaticSpeed_mps = 0.2;
+// The static data used for levelling: at least this much, at most this much from t on, s.
 constexpr double kMinStatic_s = 10.0;
 constexpr double kMaxStatic_s = 120.0;
-
-// Index of the last fix at or before t (0 if t precedes all).
-std::size_t fix_before(std::span<const nav::DgpsFix> dgps, int64_t t) {
-    const auto it =
-        std::upper_bound(dgps.begin(), dgps.end(), t, [](int64_t v, const nav::DgpsFix &f) { return v < f.utime; });
-    return it == dgps.begin() ? 0 : static_cast<std::size_t>(it - dgps.begin() - 1);
-}
-
-// Antenna position at t, linear between the bracketing fixes (clamped at the ends).
-nav::Geodetic dgps_position(std::span<const nav::DgpsFix> dgps, int64_t t) {
-    const std::size_t i = fix_before(dgps, t);
-    if (i + 1 >= dgps.size() || t <= dgps[i].utime) {
-        return dgps[i].pos;
-    }
-    const nav::DgpsFix &a = dgps[i], &b = dgps[i + 1];
-    const double w = static_cast<double>(t - a.utime) / static_cast<double>(b.utime - a.utime);
-    nav::Geodetic p;
-    p.lat_rad = a.pos.lat_rad + w * (b.pos.lat_rad - a.pos.lat_rad);
-    p.lon_rad = a.pos.lon_rad + w * (b.pos.lon_rad - a.pos.lon_rad);
-    p.h_m = a.pos.h_m + w * (b.pos.h_m - a.pos.h_m);
-    return p;
-}
-
-// Antenna velocity at t: the DGPS velocity where given, else the central difference of the
-// positions one fix either side (first-order one-sided at the ends).
-Eigen::Vector3d dgps_velocity(std::span<const nav::DgpsFix> dgps, int64_t t) {
-    if (dgps.size() < 2) {
-        return dgps.front().has_velocity ? dgps.front().vel_n : Eigen::Vector3d::Zero();
-    }
-    const std::size_t i = fix_before(dgps, t);
-    if (dgps[i].has_velocity) {
-        return dgps[i].vel_n;
-    }
-    const std::size_t lo = i == 0 ? 0 : i - 1;
-    const std::size_t hi = std::min(i + 1, dgps.size() - 1);
-    const std::size_t a = lo == hi ? hi - 1 : lo;
-    const double dt = static_cast<double>(dgps[hi].utime - dgps[a].utime) * 1e-6;
-    return position_difference_ned(dgps[hi].pos, dgps[a].pos) / dt;
-}
+// Gyros whose mean rate at rest misses the earth rate by more than this (plus 3 std of the
+// mean) cannot gyrocompass: the east bias they cannot show is of the same order, and a heading
+// error of b_E / (w_ie cos lat) follows (Groves eq. 5.104), 11 deg / cos lat at 3 deg/h.
+constexpr double kGyrocompassMisfit = 0.2 * nav::wgs84::kOmegaIe;
+// The first motion gives the heading when the antenna's speed exceeds this, m/s.
+constexpr double kMotionSpeed_mps = 1.0;
 
 // Static leveling and gyrocompassing from mean increments (Groves eq. 5.101-5.103).
 nav::Euler level_and_gyrocompass(const Eigen::Vector3d &f_b, const Eigen::Vector3d &w_b) {
@@ -71,21 +41,32 @@ nav::Euler level_and_gyrocompass(const Eigen::Vector3d &f_b, const Eigen::Vector
     return e;
 }
 
-// True when the DGPS speed stays below the static threshold over [t, t + span].
-bool static_over(std::span<const nav::DgpsFix> dgps, int64_t t, double span_s) {
-    const int64_t end = t + nav::s_to_utime(span_s);
-    for (std::size_t i = fix_before(dgps, t); i < dgps.size() && dgps[i].utime <= end; ++i) {
-        if (dgps_velocity(dgps, dgps[i].utime).norm() > kStaticSpeed_mps) {
-            return false;
+// The misfit of the mean angular rate w_b at rest (mean specific force f_b) to the earth rate:
+// its component along the vertical must be w_ie sin lat, its horizontal magnitude w_ie cos lat.
+double earth_rate_misfit(const Eigen::Vector3d &f_b, const Eigen::Vector3d &w_b, double lat_rad) {
+    const Eigen::Vector3d up = f_b.normalized(); // at rest the specific force points up
+    const double vertical = w_b.dot(up);
+    const double horizontal = (w_b - vertical * up).norm();
+    return std::max(std::abs(vertical - nav::wgs84::kOmegaIe * std::sin(lat_rad)),
+                    std::abs(horizontal - nav::wgs84::kOmegaIe * std::cos(lat_rad)));
+}
+
+// The heading of the first motion after t: the DGPS track where the speed first exceeds
+// kMotionSpeed_mps; none when the data do not move.
+std::optional<double> first_motion_heading(std::span<const nav::DgpsFix> dgps, int64_t t) {
+    for (std::size_t j = fix_before(dgps, t); j < dgps.size(); ++j) {
+        const Eigen::Vector3d v = dgps_velocity(dgps, dgps[j].utime);
+        if (dgps[j].utime >= t && std::hypot(v.x(), v.y()) > kMotionSpeed_mps) {
+            return std::atan2(v.y(), v.x());
         }
     }
-    return dgps.back().utime >= end || dgps.size() >= 2;
+    return std::nullopt;
 }
 
 } // namespace
 
-Alignment align_at(const std::vector<nav::ImuSample> &imu, std::span<const nav::DgpsFix> dgps, int64_t t,
-                   const Eigen::Vector3d &lever_arm_b) {
+Alignment align_at(const std::vector<nav::ImuSample> &imu, std::span<const nav::DgpsFix> dgps,
+                   const std::vector<TimeSpan> &static_periods, int64_t t, const Eigen::Vector3d &lever_arm_b) {
     if (dgps.empty()) {
         throw AdjustError("no DGPS fix to align the IMU data at " + format_gps_time(t));
     }
@@ -94,25 +75,42 @@ Alignment align_at(const std::vector<nav::ImuSample> &imu, std::span<const nav::
     const Eigen::Vector3d vel = dgps_velocity(dgps, t);
 
     nav::Euler att;
-    if (vel.norm() < kStaticSpeed_mps && static_over(dgps, t, kMinStatic_s)) {
+    const auto period = std::find_if(static_periods.begin(), static_periods.end(),
+                                     [&](const TimeSpan &p) { return p.begin_utime <= t && t <= p.end_utime; });
+    if (period != static_periods.end()) {
         // Mean specific force and angular rate over the static IMU data from t on.
-        Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
+        Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero(), sw2 = dv;
         double T = 0.0;
-        const int64_t end = t + nav::s_to_utime(kMaxStatic_s);
+        int64_t n = 0;
+        const int64_t end = std::min(period->end_utime, t + nav::s_to_utime(kMaxStatic_s));
         for (const auto &s : imu) {
             if (s.utime <= t) {
                 continue;
             }
-            if (s.utime > end || dgps_velocity(dgps, s.utime).norm() > kStaticSpeed_mps) {
+            if (s.utime > end) {
                 break;
             }
             dv += s.dvel_b;
             dth += s.dtheta_b;
+            sw2 += (s.dtheta_b / s.dt_s).cwiseAbs2();
             T += s.dt_s;
+            ++n;
         }
         if (T >= kMinStatic_s) {
-            att = level_and_gyrocompass(dv / T, dth / T);
-            out.method = "static leveling and gyrocompassing";
+            const Eigen::Vector3d f_b = dv / T, w_b = dth / T;
+            att = level_and_gyrocompass(f_b, w_b);
+            // the std of the mean rate from the samples' own scatter
+            const double nd = static_cast<double>(n);
+            const double mean_std = std::sqrt(((sw2 / nd - w_b.cwiseAbs2()).cwiseMax(0.0) / nd).sum());
+            const double lat = dgps_position(dgps, t).lat_rad;
+            if (earth_rate_misfit(f_b, w_b, lat) <= kGyrocompassMisfit + 3.0 * mean_std) {
+                out.method = "static leveling and gyrocompassing";
+            } else if (const auto heading = first_motion_heading(dgps, period->end_utime)) {
+                att.yaw_rad = *heading;
+                out.method = "static leveling, heading from the first motion (the gyros cannot gyrocompass)";
+            } else {
+                out.method = "static leveling and gyrocompassing (poor gyros; no motion to take the heading from)";
+            }
         }
     }
     if (out.method.empty()) {

@@ -14,12 +14,6 @@ constexpr int kComponents = kNoiseGroups + kDgpsGroups;
 using Params = Eigen::Matrix<double, kComponents, 1>;
 using ParamMatrix = Eigen::Matrix<double, kComponents, kComponents>;
 
-// The states the IMU noise drives: position, velocity, attitude and the biases (the scale
-// factors are constants). The DGPS error walks drive only the DGPS error states, so the
-// process noise is block diagonal in the two sets and each is scored on its own block.
-constexpr int kDriven = 15;
-using DrivenMatrix = Eigen::Matrix<double, kDriven, kDriven>;
-
 const double kPriorSigma = std::log(1000.0);
 constexpr int kMaxIterations = 40;
 // Converged when every component's expected change is below this (in ln theta).
@@ -81,9 +75,9 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
             const Eigen::VectorXd e = o.y.head(o.dim) - o.H.topRows(o.dim) * n.z_s;
             for (int i = 0; i < o.dim; ++i) {
                 const double c = o.H.row(i).dot(n.P_s * o.H.row(i).transpose());
-                const int g = dgps_group(i, o.fixed);
+                const int g = variance_group(o, i);
                 if (g >= kHorizontalNotFixed) {
-                    continue; // held (noise_model.hpp)
+                    continue; // held (noise_model.hpp): not-fixed fixes, zero-velocity updates
                 }
                 const double r = m.r[static_cast<std::size_t>(g)];
                 // in phi = ln r: r d/dr
@@ -94,38 +88,21 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
         if (k == 0 || n.kind != NodeKind::Step) {
             continue; // joins carry no noise, a break's prior is not a noise
         }
-        const Node &prev = nodes[k - 1];
-        const ErrorVector w = n.z_s - n.Phi * prev.z_s - n.shift;
-        // E restricted to the driven states: the IMU block (the first 15 rows) and the DGPS
-        // errors' diagonal
-        const Eigen::Matrix<double, kDriven, kErrorStates> Phi_top = n.Phi.topRows<kDriven>();
-        const Eigen::Matrix<double, kDriven, kErrorStates> PG_top = n.P_s.topRows<kDriven>() * prev.G.transpose();
-        const DrivenMatrix cross = PG_top * Phi_top.transpose();
-        const DrivenMatrix E_imu = w.head<kDriven>() * w.head<kDriven>().transpose() +
-                                   n.P_s.topLeftCorner<kDriven, kDriven>() - cross - cross.transpose() +
-                                   Phi_top * prev.P_s * Phi_top.transpose();
-        const ErrorMatrix Q = process_noise(n, m.q);
-        const Eigen::LLT<DrivenMatrix> llt(Q.topLeftCorner<kDriven, kDriven>());
-        if (llt.info() == Eigen::Success) {
-            const DrivenMatrix W = llt.solve(DrivenMatrix::Identity());
-            for (int g = 0; g <= kGyroBiasWalk; ++g) {
-                const auto gu = static_cast<std::size_t>(g);
-                const DrivenMatrix WU = W * n.Q[gu].topLeftCorner<kDriven, kDriven>();
-                // in phi = ln q: q d/dq
-                s.gradient[g] += 0.5 * m.q[gu] * ((WU * W).cwiseProduct(E_imu).sum() - WU.trace());
-            }
-        }
-        // the DGPS error states, each axis on its own (diagonal noise)
-        for (int i = 0; i < 3; ++i) {
-            const int j = kDgpsErrorStates + i;
-            const auto gu = static_cast<std::size_t>(i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk);
-            const double Qj = Q(j, j), Uj = n.Q[gu](j, j), d = n.Phi(j, j);
-            // E_jj = w_j^2 + P_s(j,j) - 2 d (P_s G^T)_jj + d^2 P_s,prev(j,j) (Phi is diagonal there)
-            const double Ejj =
-                w[j] * w[j] + n.P_s(j, j) - 2.0 * d * n.P_s.row(j).dot(prev.G.row(j)) + d * d * prev.P_s(j, j);
-            if (Qj > 0.0) {
-                s.gradient[gu] += 0.5 * m.q[gu] * (Uj * Ejj / (Qj * Qj) - Uj / Qj);
-            }
+        // The disturbance smoother (de Jong 1989; Koopman 1993): E[w | all] = Q r and
+        // Var[w | all] = Q - Q N Q with r = P_p^-1 (z_s - z_p), N = P_p^-1 (P_p - P_s) P_p^-1
+        // at the node the interval ends in, so that the term above becomes
+        //   d ln L / d q_g = 1/2 (r^T U_g r - tr(U_g N)).
+        // No inverse of Q and no difference of the smoothed moments of w: with Q^-1 and E the
+        // score of a small walk is lost in the rounding of E (it came out with the wrong sign).
+        const Eigen::LDLT<ErrorMatrix> ldlt(n.P_p);
+        const ErrorVector r = ldlt.solve(n.z_s - n.z_p);
+        const ErrorMatrix A = ldlt.solve(n.P_p - n.P_s);
+        const ErrorMatrix N = ldlt.solve(A.transpose());
+        for (int g = 0; g < kNoiseGroups; ++g) {
+            const auto gu = static_cast<std::size_t>(g);
+            const ErrorMatrix &U = n.Q[gu];
+            // in phi = ln q: q d/dq
+            s.gradient[g] += 0.5 * m.q[gu] * (r.dot(U * r) - U.cwiseProduct(N).sum());
         }
     }
     return s;
@@ -133,12 +110,32 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
 
 } // namespace
 
-NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
-                                   const NoiseModel &centre) {
+namespace {
+
+// Components held where they start (the other free): their step, gradient and curvature do not
+// count.
+using FreeMask = std::array<bool, kComponents>;
+
+// The estimate from `start` over the free components. H_start, when given, is the first inverse
+// curvature (otherwise taken by differences); the std come from the curvature at the end when
+// with_std is set.
+struct Run {
+    NoiseEstimate estimate;
+    double log_likelihood = 0.0;
+    ParamMatrix H_inv = ParamMatrix::Zero();
+};
+
+Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
+                  const NoiseModel &centre, const FreeMask &free, const ParamMatrix *H_start, bool with_std) {
     FilterSettings fs = settings;
     const Params phi0 = to_params(centre);
     const double prior_w = 1.0 / (kPriorSigma * kPriorSigma);
-    // objective f = -ln L - ln prior (to be minimized) and its gradient at phi
+    Params mask;
+    for (int j = 0; j < kComponents; ++j) {
+        mask[j] = free[static_cast<std::size_t>(j)] ? 1.0 : 0.0;
+    }
+    // objective f = -ln L - ln prior (to be minimized) and its gradient at phi (zero in the held
+    // components)
     auto evaluate = [&](const Params &phi, double &f, Params &grad, Score &sc) {
         const NoiseModel m = to_model(phi);
         fs.q = m.q;
@@ -146,23 +143,23 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
         const double ll = filter_nodes(nodes, fs);
         smooth_nodes(nodes);
         sc = score(nodes, m, ll, fs.dgps_tau_s);
-        f = -ll + 0.5 * prior_w * (phi - phi0).squaredNorm();
-        grad = -sc.gradient + prior_w * (phi - phi0);
+        f = -ll + 0.5 * prior_w * (phi - phi0).cwiseProduct(mask).squaredNorm();
+        grad = (-sc.gradient + prior_w * (phi - phi0)).cwiseProduct(mask);
     };
-    NoiseEstimate out;
+    Run out;
     Params phi = to_params(start), grad;
     double f = 0.0;
     Score sc;
     evaluate(phi, f, grad, sc);
     // The curvature by differences of the exact gradient (the complete-data information would
-    // overstate it by the information the states do not carry), made positive definite.
+    // overstate it by the information the states do not carry), made positive definite; zero in
+    // the held components.
     auto inverse_hessian = [&](const Params &at, const Params &grad_at) {
-        ParamMatrix H;
+        ParamMatrix H = ParamMatrix::Identity() * prior_w;
         for (int j = 0; j < kComponents; ++j) {
-            if (j >= kNoiseGroups && sc.r_count[static_cast<std::size_t>(j - kNoiseGroups)] == 0) {
-                // a DGPS group without observations: only its prior curves the objective
-                H.col(j) = prior_w * Params::Unit(j);
-                continue;
+            const bool unobserved = j >= kNoiseGroups && sc.r_count[static_cast<std::size_t>(j - kNoiseGroups)] == 0;
+            if (mask[j] == 0.0 || unobserved) {
+                continue; // a held component, or a DGPS group without observations (only its prior curves f)
             }
             Params p = at, g;
             double fj = 0.0;
@@ -171,13 +168,27 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
             evaluate(p, fj, g, sj);
             H.col(j) = (g - grad_at) / kDifferenceStep;
         }
+        for (int j = 0; j < kComponents; ++j) {
+            if (mask[j] == 0.0) {
+                H.row(j).setZero();
+                H.col(j).setZero();
+                H(j, j) = prior_w;
+            }
+        }
         const Eigen::SelfAdjointEigenSolver<ParamMatrix> es(0.5 * (H + H.transpose()));
         const Params ev = es.eigenvalues().cwiseMax(prior_w);
-        return ParamMatrix(es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose());
+        const ParamMatrix inv = es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+        return ParamMatrix(mask.asDiagonal() * inv * mask.asDiagonal());
     };
-    ParamMatrix H_inv = inverse_hessian(phi, grad);
-    evaluate(phi, f, grad, sc);
-    for (out.iterations = 1; out.iterations <= kMaxIterations; ++out.iterations) {
+    ParamMatrix H_inv;
+    if (H_start != nullptr) {
+        H_inv = mask.asDiagonal() * *H_start * mask.asDiagonal();
+    } else {
+        H_inv = inverse_hessian(phi, grad);
+        evaluate(phi, f, grad, sc);
+    }
+    NoiseEstimate &est = out.estimate;
+    for (est.iterations = 1; est.iterations <= kMaxIterations; ++est.iterations) {
         Params step = -H_inv * grad;
         const double longest = step.cwiseAbs().maxCoeff();
         if (longest > kMaxStep) {
@@ -199,7 +210,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
         }
         if (!accepted) {
             evaluate(phi, f, grad, sc); // back to the best point; no step lowers the objective
-            out.converged = (H_inv.diagonal().cwiseSqrt().cwiseProduct(grad.cwiseAbs()).maxCoeff()) < 10 * kTolerance;
+            est.converged = (H_inv.diagonal().cwiseSqrt().cwiseProduct(grad.cwiseAbs()).maxCoeff()) < 10 * kTolerance;
             break;
         }
         const Params s = phi_new - phi, y = grad_new - grad;
@@ -208,30 +219,71 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
         grad = grad_new;
         sc = sc_new;
         if (s.dot(y) > 1e-12) {
-            // BFGS update of the inverse Hessian (Nocedal & Wright eq. 6.17)
+            // BFGS update of the inverse Hessian (Nocedal & Wright eq. 6.17); the held rows and
+            // columns stay zero (s is zero there)
             const double rho = 1.0 / s.dot(y);
             const ParamMatrix I = ParamMatrix::Identity();
             H_inv = (I - rho * s * y.transpose()) * H_inv * (I - rho * y * s.transpose()) + rho * s * s.transpose();
         }
         if ((H_inv * grad).cwiseAbs().maxCoeff() < kTolerance && s.cwiseAbs().maxCoeff() < kTolerance) {
-            out.converged = true;
+            est.converged = true;
             break;
         }
     }
-    out.iterations = std::min(out.iterations, kMaxIterations);
-    H_inv = inverse_hessian(phi, grad);
-    evaluate(phi, f, grad, sc); // leaves the nodes at the estimate
-    out.model = to_model(phi);
+    est.iterations = std::min(est.iterations, kMaxIterations);
+    if (with_std) {
+        H_inv = inverse_hessian(phi, grad);
+        evaluate(phi, f, grad, sc); // leaves the nodes at the estimate
+    }
+    out.H_inv = H_inv;
+    out.log_likelihood = sc.log_likelihood;
+    est.model = to_model(phi);
     for (int g = 0; g < kComponents; ++g) {
         const double sd = std::sqrt(std::max(H_inv(g, g), 0.0));
         if (g < kNoiseGroups) {
-            out.std.q[static_cast<std::size_t>(g)] = out.model.q[static_cast<std::size_t>(g)] * sd;
+            est.std.q[static_cast<std::size_t>(g)] = est.model.q[static_cast<std::size_t>(g)] * sd;
         } else {
-            out.std.r[static_cast<std::size_t>(g - kNoiseGroups)] =
-                out.model.r[static_cast<std::size_t>(g - kNoiseGroups)] * sd;
+            est.std.r[static_cast<std::size_t>(g - kNoiseGroups)] =
+                est.model.r[static_cast<std::size_t>(g - kNoiseGroups)] * sd;
         }
     }
-    out.std.r_count = sc.r_count;
+    est.std.r_count = sc.r_count;
+    return out;
+}
+
+} // namespace
+
+NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
+                                   const NoiseModel &centre) {
+    FreeMask free;
+    free.fill(true);
+    Run best = estimate_free(nodes, settings, start, centre, free, nullptr, true);
+    // Akaike's rule for each DGPS error walk (noise_estimation.hpp): 2 (ln L - ln L_held) > 2
+    std::array<bool, kNoiseGroups> held{};
+    int iterations = best.estimate.iterations;
+    for (const int g : {kDgpsVerticalWalk, kDgpsHorizontalWalk}) {
+        FreeMask without = free;
+        without[static_cast<std::size_t>(g)] = false;
+        NoiseModel at_setting = best.estimate.model;
+        at_setting.q[static_cast<std::size_t>(g)] = centre.q[static_cast<std::size_t>(g)];
+        const Run null = estimate_free(nodes, settings, at_setting, centre, without, &best.H_inv, false);
+        iterations += null.estimate.iterations;
+        if (2.0 * (best.log_likelihood - null.log_likelihood) < 2.0) {
+            free = without;
+            held[static_cast<std::size_t>(g)] = true;
+            best = estimate_free(nodes, settings, null.estimate.model, centre, free, &null.H_inv, true);
+            iterations += best.estimate.iterations;
+        }
+    }
+    // the nodes are left filtered and smoothed with the last run; leave them at the estimate
+    NoiseEstimate out = best.estimate;
+    out.iterations = iterations;
+    out.held = held;
+    FilterSettings fs = settings;
+    fs.q = out.model.q;
+    fs.r = out.model.r;
+    filter_nodes(nodes, fs);
+    smooth_nodes(nodes);
     return out;
 }
 

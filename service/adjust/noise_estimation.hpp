@@ -12,17 +12,22 @@
 // by quasi-Newton steps (BFGS with a backtracking line search; Nocedal & Wright 2006,
 // alg. 6.1, 3.1). The gradient is exact and costs one smoother pass, by Fisher's identity
 // (the score of the marginal likelihood is the expected complete-data score; Shumway &
-// Stoffer 1982, eq. 12 and 13):
-//   d ln L / d q_g = 1/2 sum_k [tr(W_k U_gk W_k E_k) - tr(W_k U_gk)],
-//     W_k = Q_k^-1, U_gk the noise of group g per unit density over interval k,
-//     E_k = E[w_k w_k^T | all] = w_s w_s^T + P_s(k+1) - P_s(k+1) G_k^T Phi^T - Phi G_k P_s(k+1)
-//           + Phi P_s(k) Phi^T (w_k = z_k+1 - Phi z_k - shift; the lag-one covariance
-//           P_s(k+1) G_k^T),
+// Stoffer 1982, eq. 12 and 13) in the disturbance smoother's form (de Jong 1989; Koopman
+// 1993), which needs neither Q^-1 nor a difference of the smoothed moments of the noise:
+//   d ln L / d q_g = 1/2 sum_k [r_k^T U_gk r_k - tr(U_gk N_k)],
+//     r_k = P_p^-1 (z_s - z_p), N_k = P_p^-1 (P_p - P_s) P_p^-1 at the node interval k ends in,
+//     U_gk the noise of group g per unit density over interval k,
 //   d ln L / d r_g = 1/2 sum_i [(e_i^2 + (H P_s H^T)_ii) / (r_g^2 var_i) - 1 / r_g],
 // and the DGPS errors' stationary prior at the first node adds 1/2 [E(e_0^2) / var_0 - 1] per
 // axis in phi of its walk (var_0 = q tau / 2).
 // The curvature is taken by differences of that gradient at the start and at the end; the
 // reported std come from its inverse at the end (std(theta) = theta std(phi)).
+//
+// The time-correlated DGPS errors are then selected by Akaike's rule (Akaike 1974) in its
+// likelihood-ratio form: each walk, vertical then horizontal, is held at its setting (the model
+// fitted again without it) unless it raises ln L by more than its one parameter. White fixes let
+// a free walk fit the noise of the few correlation times a short flight holds, and a walk the
+// fixes do not have leaves the low frequencies of the trajectory to the IMU alone.
 #pragma once
 
 #include "service/adjust/noise_model.hpp"
@@ -38,6 +43,7 @@ struct NoiseEstimate {
     NoiseModelStd std;
     int iterations = 0;
     bool converged = false;
+    std::array<bool, kNoiseGroups> held{}; // groups held at their settings by the model selection
 };
 
 // Estimates the noise model starting from `start`, with the prior about `centre` (the

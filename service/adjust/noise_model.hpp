@@ -15,15 +15,24 @@ namespace geotraj::adjust {
 // are held at 1, never estimated: their std are the receiver's guesses times the user's
 // dgps_std_scale_float/_dgps/_single, and their errors are offsets that last the float period
 // more than scatter, so a factor fitted to their scatter would undo the user's distrust (and
-// shared with the fixed fixes, it lets the correlated DGPS error take over the white one).
-enum DgpsGroup { kHorizontal = 0, kVertical = 1, kVelocity = 2, kHorizontalNotFixed = 3, kVerticalNotFixed = 4 };
-inline constexpr int kDgpsGroups = 5;
+// shared with the fixed fixes, it lets the correlated DGPS error take over the white one). The
+// zero-velocity updates of the static periods (static_periods.hpp) are a group of their own,
+// held at 1 too: their std is the setting zupt_std_mps.
+enum DgpsGroup {
+    kHorizontal = 0,
+    kVertical = 1,
+    kVelocity = 2,
+    kHorizontalNotFixed = 3,
+    kVerticalNotFixed = 4,
+    kZeroVelocity = 5
+};
+inline constexpr int kDgpsGroups = 6;
 // Factors on the DGPS variances by group (1 = as the fixes' std say).
 using DgpsFactors = std::array<double, kDgpsGroups>;
 
 struct NoiseModel {
     NoiseDensities q{}; // IMU noise densities by NoiseGroup
-    DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0};
+    DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 };
 
 struct NoiseModelStd {

@@ -1,6 +1,7 @@
 // The input of one adjustment: the raw IMU samples and the DGPS fixes of a mission.
 #pragma once
 
+#include "service/adjust/static_periods.hpp"
 #include "service/nav/dgps_fix.hpp"
 #include "service/nav/imu_sample.hpp"
 
@@ -63,6 +64,7 @@ struct PreparedInput {
     // over the intervals without gaps; the intervals were rescaled when it mattered.
     double imu_clock_ppm = 0.0;
     bool imu_clock_corrected = false;
+    std::vector<TimeSpan> static_periods; // where the vehicle stands still (static_periods.hpp)
 };
 
 } // namespace geotraj::adjust

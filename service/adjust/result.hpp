@@ -4,6 +4,7 @@
 
 #include "service/adjust/noise_model.hpp"
 #include "service/adjust/problem.hpp"
+#include "service/adjust/static_periods.hpp"
 #include "service/nav/imu_errors.hpp"
 #include "service/nav/nav_state.hpp"
 
@@ -94,6 +95,11 @@ struct AdjustSummary {
     std::vector<ImuGap> imu_gaps; // bridged and breaking gaps (problem.hpp)
     InputFigures input;
     std::string alignment_method;
+    // Where the vehicle stood still (static_periods.hpp) and the smoother's zero-velocity
+    // updates there (zupt_std_mps).
+    std::vector<TimeSpan> static_periods;
+    int64_t zupt_used = 0;
+    int64_t zupt_rejected = 0;
     // The smoother's noise model in the units of the settings (arw_deg_per_sqrt_h,
     // vrw_mps_per_sqrt_h, gyro/accel bias instability at bias_correlation_time_s, and the DGPS
     // std factors): estimated from the data (noise_model estimate) or as set.

@@ -26,6 +26,9 @@ constexpr double kGrossErrorAlpha = 1e-7;
 // exceeds this fraction of its std, at most this many times in all.
 constexpr double kRelinearizeBelow = 0.1;
 constexpr int kMaxRelinearizations = 6;
+// A full relinearization step counts as progress when it shrinks the correction below this
+// fraction of the one before; otherwise the next step is halved.
+constexpr double kMinShrink = 0.7;
 // The noise model is estimated in the first runs only: it changes little once the nominal is
 // close, and each estimate costs tens of filter and smoother runs over the nodes.
 constexpr int kNoiseEstimatePasses = 2;
@@ -35,6 +38,9 @@ constexpr int kNoiseEstimatePasses = 2;
 constexpr double kStepLength_s = 0.05;
 // A node (where the filter keeps its values) at least this often, s.
 constexpr double kNodeInterval_s = 1.0;
+// Zero-velocity updates at most this often, s: the sway of a vehicle at rest (wind, people,
+// engines) is correlated over about a second, so updates closer together are not independent.
+constexpr double kZuptInterval_s = 1.0;
 
 // The scale-factor groups (accelerometer, gyro) taken out of the model (hold_insignificant_scales),
 // the first state of each, and the group's nominal in est.
@@ -154,6 +160,18 @@ Observation make_observation(const SmootherSetup &s, std::size_t j, const nav::N
     return o;
 }
 
+// The zero-velocity update at the nominal state x in a static period: y = 0 - v_n, and with
+// v_true = v_n - dv, y = -dv.
+Observation zero_velocity_observation(const nav::NavState &x, double std_mps, const ErrorVector &u) {
+    Observation o;
+    o.zero_velocity = true;
+    o.y.head<3>() = -x.vel_n;
+    o.H.block<3, 3>(0, 3) = -Eigen::Matrix3d::Identity();
+    o.var.head<3>().setConstant(std_mps * std_mps);
+    o.H = o.H * u.asDiagonal();
+    return o;
+}
+
 // One walk along the nominal trajectory, arc by arc in time order: the mechanization of each
 // arc from its adjusted initial values with its sensor errors, reported to the visitor as
 // samples (v.sample), propagation steps (v.step) and nodes (v.node). The start of a stretch
@@ -203,7 +221,7 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
 
         auto bridge = std::upper_bound(bridges.begin(), bridges.end(), arc.imu_begin,
                                        [](std::size_t i, const BridgeNoise &b) { return i < b.imu_end; });
-        double step_h = 0.0, since_node = 0.0;
+        double step_h = 0.0, since_node = 0.0, since_zupt = kZuptInterval_s;
         Eigen::Vector3d f_dt = Eigen::Vector3d::Zero(), dv_b = Eigen::Vector3d::Zero(), dth_b = dv_b;
         ErrorMatrix Q_bridge = ErrorMatrix::Zero();
         for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
@@ -216,6 +234,7 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
             dth_b += sample.dtheta_b;
             step_h += sample.dt_s;
             since_node += sample.dt_s;
+            since_zupt += sample.dt_s;
             if (bridge != bridges.end() && bridge->imu_end == i + 1) {
                 // the interpolated rates err by the same amount all through the gap
                 const BridgeVariance v = bridge_variance(*bridge);
@@ -234,6 +253,11 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
                 ++j;
             }
             const bool at_node = !node.obs.empty() || i + 1 == arc.imu_end || since_node >= kNodeInterval_s - 1e-9;
+            if (at_node && since_zupt >= kZuptInterval_s - 1e-9 && s.config.zupt_std_mps > 0.0 &&
+                in_periods(s.input.static_periods, sample.utime)) {
+                node.obs.push_back(zero_velocity_observation(ins.nav, s.config.zupt_std_mps, u));
+                since_zupt = 0.0;
+            }
             if (at_node || step_h >= kStepLength_s - 1e-9) {
                 NominalStep ns;
                 ns.h_s = step_h;
@@ -466,17 +490,17 @@ struct OutputWriter {
 
 // Moves the nominal by the smoothed error at each arc's start (initial values) and over each
 // arc (biases; the scale factors are one constant), as an iterated filter relinearizes (Gelb
-// 1974 §6.1). Returns the largest correction of an initial value or sensor error in its
-// smoothed std.
+// 1974 §6.1), by `step` times the correction (1: the Gauss-Newton step). Returns the largest
+// correction of an initial value or sensor error in its smoothed std (of the whole correction).
 double relinearize(const std::vector<Node> &nodes, const std::vector<std::size_t> &arc_start,
-                   const UnknownLayout &layout, int sensor_errors, Estimate &est) {
+                   const UnknownLayout &layout, int sensor_errors, double step, Estimate &est) {
     const ErrorVector u = state_units();
     double largest = 0.0;
     auto ratio = [](const Node &n, int i) { return std::abs(n.z_s[i]) / std::sqrt(std::max(n.P_s(i, i), 1e-300)); };
     Eigen::Matrix<double, 6, 1> bias_sum = Eigen::Matrix<double, 6, 1>::Zero();
     for (std::size_t k = 0; k < arc_start.size(); ++k) {
         const Node &n0 = nodes[arc_start[k]];
-        const ErrorVector dx = n0.z_s.cwiseProduct(u);
+        const ErrorVector dx = step * n0.z_s.cwiseProduct(u);
         est.arc_initial[k] = apply_state_correction(est.arc_initial[k], -dx.head<9>());
         for (int i = 0; i < 9; ++i) {
             largest = std::max(largest, ratio(n0, i));
@@ -493,18 +517,18 @@ double relinearize(const std::vector<Node> &nodes, const std::vector<std::size_t
             largest = std::max(largest, mean.cwiseAbs().cwiseQuotient(mean_std.cwiseMax(1e-300)).maxCoeff());
         }
         if (layout.arc_biases) {
-            est.arc_bias[k] -= mean;
+            est.arc_bias[k] -= step * mean;
         }
         bias_sum += mean * static_cast<double>(end - arc_start[k]);
     }
     const Node &first = nodes.front();
     if (!layout.arc_biases && sensor_errors >= 6) {
         const Eigen::Matrix<double, 6, 1> mean = bias_sum / static_cast<double>(nodes.size());
-        est.errors.accel_bias_mps2 -= mean.head<3>();
-        est.errors.gyro_bias_radps -= mean.tail<3>();
+        est.errors.accel_bias_mps2 -= step * mean.head<3>();
+        est.errors.gyro_bias_radps -= step * mean.tail<3>();
     }
     if (sensor_errors >= 12) {
-        const ErrorVector dx = first.z_s.cwiseProduct(u);
+        const ErrorVector dx = step * first.z_s.cwiseProduct(u);
         est.errors.accel_scale -= dx.segment<3>(15);
         est.errors.gyro_scale -= dx.segment<3>(18);
         for (int i = 15; i < kDgpsErrorStates; ++i) {
@@ -549,11 +573,19 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             // otherwise reject the very epochs that show it is wrong).
             fs.crit3 = chi2_quantile(1.0 - kGrossErrorAlpha, 3.0);
             fs.crit6 = chi2_quantile(1.0 - kGrossErrorAlpha, 6.0);
+            // The noise model is that of the IMU in motion, from the DGPS epochs: the zero-velocity
+            // updates are pseudo-observations whose std is a setting, and at rest a MEMS IMU's
+            // errors are not those of motion (vibration, dynamics), so a stationary model fitted to
+            // both would be pulled to the rest level (on the real walk it took the horizontal DGPS
+            // wander out of the model and rejected 14 fixes instead of 6).
+            fs.use_zero_velocity = false;
             const NoiseEstimate e = estimate_noise_model(nodes, fs, model, settings_model);
+            fs.use_zero_velocity = true;
             model = e.model;
             r.noise_std = e.std;
             r.noise_iterations += e.iterations;
             r.noise_converged = e.converged;
+            r.noise_held = e.held;
         }
         fs.q = model.q;
         fs.r = model.r;
@@ -571,11 +603,18 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         run(far ? kGrossErrorAlpha : config.outlier_alpha);
         r.relinearizations = pass;
         Estimate next = est;
-        r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, next);
+        r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 1.0, next);
         if (far && r.largest_correction < 1.0) {
             run(config.outlier_alpha); // close now: the same nodes, tested
             next = est;
-            r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, next);
+            r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 1.0, next);
+        }
+        if (r.largest_correction > kMinShrink * prev_correction && r.largest_correction >= kRelinearizeBelow) {
+            // the last full step did not bring the nominal closer (it overshot where the problem
+            // is far from linear, e.g. a heading the data barely see): half a step (damped
+            // Gauss-Newton; Dennis & Schnabel 1983 §6.3)
+            next = est;
+            relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 0.5, next);
         }
         bool model_changed = false;
         if (!scales_selected && r.largest_correction < 1.0 && sensor_errors >= 12) {
@@ -611,6 +650,11 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     int accepted = 0;
     for (const Node &n : nodes) {
         for (const Observation &o : n.obs) {
+            if (o.zero_velocity) {
+                ++r.zupt_used;
+                r.zupt_rejected += o.rejected ? 1 : 0;
+                continue; // not a DGPS epoch: neither a residual nor in sigma0
+            }
             const int d = o.dim;
             const Eigen::MatrixXd H = o.H.topRows(d);
             const Eigen::VectorXd e = o.y.head(d) - H * n.z_s; // observed minus smoothed
@@ -619,7 +663,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 Q = -Q;
             }
             for (int i = 0; i < d; ++i) {
-                Q(i, i) += o.var[i] * model.r[static_cast<std::size_t>(dgps_group(i, o.fixed))];
+                Q(i, i) += o.var[i] * model.r[static_cast<std::size_t>(variance_group(o, i))];
             }
             DgpsResidual res;
             res.utime = setup.input.dgps[o.dgps].utime;

@@ -30,10 +30,14 @@
 // The DGPS fixes err by white noise (their std) and by a time-correlated part carried as three
 // more states (error_dynamics.hpp). Once the nominal is close, a scale-factor group the data do
 // not show (Akaike's rule on its Wald statistic) is held at zero for the runs that follow.
+// In the static periods (static_periods.hpp) the velocity is observed as zero once a second
+// (zero-velocity updates, zupt_std_mps).
 // The nominal is then moved to the smoothed solution (arc initial values, per-arc biases, scale
 // factors) and the smoother run again while that moves any of them by more than 0.1 std: an
 // iterated smoother (Gelb 1974 §6.1), which makes the result independent of how well the
-// least-squares stage converged with a poor IMU or a poor noise model.
+// least-squares stage converged with a poor IMU or a poor noise model; a step that does not
+// shrink the correction is followed by half a step (damped Gauss-Newton), so that a heading the
+// data barely see does not swing about the solution.
 // The smoothed error is kept at nodes (every DGPS epoch, every arc end, at least every second)
 // and, in the output pass, smoothed again over short propagation steps between them and
 // interpolated linearly to every IMU sample.
@@ -82,13 +86,16 @@ struct SmootherResult {
     NoiseModelStd noise_std; // its std when estimated
     int noise_iterations = 0;
     bool noise_converged = false;
+    std::array<bool, kNoiseGroups> noise_held{}; // held at their settings by the model selection
     // The scale factors (accelerometer x y z, gyro x y z) as the smoother estimated them, with
     // their std; a group held at zero (Akaike's rule, smoother.cpp) has std 0.
     Eigen::Matrix<double, 6, 1> scale_factors = Eigen::Matrix<double, 6, 1>::Zero();
     Eigen::Matrix<double, 6, 1> scale_factor_std = Eigen::Matrix<double, 6, 1>::Zero();
     std::array<bool, 2> scales_held{}; // accelerometer, gyro
-    int relinearizations = 0;          // smoother runs, each about the nominal the one before smoothed
-    double largest_correction = 0.0;   // of the last run, in std: below 0.1 when the runs converged
+    int64_t zupt_used = 0;             // zero-velocity updates (static periods), rejected included
+    int64_t zupt_rejected = 0;
+    int relinearizations = 0;        // smoother runs, each about the nominal the one before smoothed
+    double largest_correction = 0.0; // of the last run, in std: below 0.1 when the runs converged
 };
 
 // Throws AdjustError when the smoother cannot run (an innovation covariance that is not

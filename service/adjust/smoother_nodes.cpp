@@ -23,6 +23,10 @@ int dgps_group(int component, bool fixed) {
     return component < 2 ? kHorizontalNotFixed : kVerticalNotFixed;
 }
 
+int variance_group(const Observation &o, int component) {
+    return o.zero_velocity ? kZeroVelocity : dgps_group(component, o.fixed);
+}
+
 ErrorMatrix combined_noise(const std::array<ErrorMatrix, kNoiseGroups> &Q, const ErrorMatrix &Q_fixed,
                            const NoiseDensities &q) {
     ErrorMatrix sum = Q_fixed;
@@ -59,11 +63,15 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) {
         n.z_p = z;
         n.P_p = P;
         for (Observation &o : n.obs) {
+            if (o.zero_velocity && !fs.use_zero_velocity) {
+                o.rejected = false;
+                continue;
+            }
             const int d = o.dim;
             const Eigen::MatrixXd H = o.H.topRows(d);
             Eigen::VectorXd var(d);
             for (int i = 0; i < d; ++i) {
-                var[i] = o.var[i] * fs.r[static_cast<std::size_t>(dgps_group(i, o.fixed))];
+                var[i] = o.var[i] * fs.r[static_cast<std::size_t>(variance_group(o, i))];
             }
             const Eigen::MatrixXd PHt = P * H.transpose();
             Eigen::MatrixXd S = H * PHt;

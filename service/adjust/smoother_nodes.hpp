@@ -32,9 +32,11 @@ ErrorVector state_units();
 int dgps_group(int component, bool fixed);
 
 // One DGPS epoch as the filter uses it: y = observed minus nominal antenna position (and
-// velocity), NED, y = H z + e, e ~ N(0, diag(var) times the group factors).
+// velocity), NED, y = H z + e, e ~ N(0, diag(var) times the group factors); or a zero-velocity
+// update in a static period: y = 0 minus the nominal velocity, NED.
 struct Observation {
-    std::size_t dgps = 0;
+    std::size_t dgps = 0; // the fix (DGPS epochs)
+    bool zero_velocity = false;
     int dim = 3;
     Matrix6xE H = Matrix6xE::Zero();
     Vector6d y = Vector6d::Zero();
@@ -43,6 +45,9 @@ struct Observation {
     double T = 0.0;    // nu^T S^-1 nu of the innovation
     bool rejected = false;
 };
+
+// The variance group (noise_model.hpp) of component i of observation o.
+int variance_group(const Observation &o, int component);
 
 enum class NodeKind { Start, Step, Join, Break };
 
@@ -83,8 +88,9 @@ struct FilterSettings {
     ErrorMatrix prior_P = ErrorMatrix::Identity(); // its DGPS-error block is set from q (dgps_prior)
     double dgps_tau_s = 60.0;                      // correlation time of the DGPS errors
     NoiseDensities q{};
-    DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0};
-    double crit3 = 0.0; // innovation test: reject when T exceeds (0 = no test)
+    DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+    bool use_zero_velocity = true; // false: the zero-velocity updates are left out
+    double crit3 = 0.0;            // innovation test: reject when T exceeds (0 = no test)
     double crit6 = 0.0;
 };
 

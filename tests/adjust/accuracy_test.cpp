@@ -406,4 +406,29 @@ TEST(AdjustAccuracy, S8TimeCorrelatedDgpsErrors) {
     EXPECT_LE(r.acc.pos_rms_m, 0.066 * 1.3);
 }
 
+// S9: a short flight (10 min, the demo's) with white DGPS errors. Its few correlation times let
+// a free DGPS error walk fit the noise (a 3.7 cm vertical walk was found, and the height came out
+// 1.6 times worse than with the true model): the walks must be held at their settings unless
+// the likelihood shows them (Akaike's rule), and the trajectory be as good as with the true
+// noise model given.
+TEST(AdjustAccuracy, S9ShortFlightWhiteDgps) {
+    sim::ImuSimConfig imu = navigation_imu();
+    imu.seed = 7;
+    const Flight f = test::simulate_flight(test::survey_plan(600.0, 3), imu, dgps_1hz(8));
+    adjust::AdjustConfig truth = navigation_config(); // the simulator's noise, white DGPS errors
+    truth.noise_model = adjust::NoiseModelMode::Fixed;
+    truth.dgps_correlated_std_m.setZero();
+    const Solved t = run(f, truth, "S9 with the true noise model");
+    const Solved r = run(f, navigation_config(), "S9");
+    std::printf("S9: estimated/true noise model: down %.2f, 3D %.2f\n",
+                r.acc.pos_rms_ned_m.z() / t.acc.pos_rms_ned_m.z(), r.acc.pos_rms_m / t.acc.pos_rms_m);
+    EXPECT_LE(r.acc.pos_rms_ned_m.z(), 1.15 * t.acc.pos_rms_ned_m.z());
+    EXPECT_LE(r.acc.pos_rms_m, 1.1 * t.acc.pos_rms_m);
+    EXPECT_GE(r.acc.normalized_rms, 0.7);
+    EXPECT_LE(r.acc.normalized_rms, 1.4);
+    EXPECT_NE(r.result.summary.message.find("vertical time-correlated DGPS error is held at its setting"),
+              std::string::npos)
+        << r.result.summary.message;
+}
+
 } // namespace

@@ -41,6 +41,21 @@ std::string sim_flight_args(const test::TempDir &dir, const std::string &name, c
            " --truth " + unpack(dir, d + "truth.txt.gz", "truth.txt");
 }
 
+// The static periods the adjustment found, as GPS seconds of week [begin, end].
+std::vector<std::pair<double, double>> static_spans_sow(const nlohmann::json &j) {
+    std::vector<std::pair<double, double>> spans;
+    for (const auto &s : j.at("static_periods").at("spans_utime_us")) {
+        auto sow = [](int64_t utime) { return std::fmod(static_cast<double>(utime) * 1e-6, 604800.0); };
+        spans.emplace_back(sow(s[0].get<int64_t>()), sow(s[1].get<int64_t>()));
+        std::printf("  static period %.2f - %.2f s of week\n", spans.back().first, spans.back().second);
+    }
+    std::printf("  zero-velocity updates %d (%d rejected); initial values from %s\n",
+                j.at("static_periods").at("zupt_used").get<int>(),
+                j.at("static_periods").at("zupt_rejected").get<int>(),
+                j.at("alignment_method").get<std::string>().c_str());
+    return spans;
+}
+
 nlohmann::json adjust_json(const test::TempDir &dir, const std::string &args) {
     const test::CommandRun r = test::run_command(dir, GEOTRAJ_EXE, "adjust " + args + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -131,6 +146,12 @@ TEST(ThirdPartyFlights, MemsGroundStartWithDefaults) {
     // generator's 0.05, at the edge of the 30 % asked; the 120 s at rest would fix it, issue 14
     // item 5)
     expect_near_smoother(j, {0.0155, 0.0160, 0.0141}, 1.25);
+    // the ground start (README: at rest 500000-500120, then the take-off run) is one static period
+    const auto spans = static_spans_sow(j);
+    ASSERT_EQ(spans.size(), 1u);
+    EXPECT_LE(spans[0].first, 500001.0);
+    EXPECT_GE(spans[0].second, 500117.0);
+    EXPECT_LE(spans[0].second, 500120.5);
 }
 
 // The real walk: the RTK fixes of 408665-408675, 408692-408702 and 408719-408729 s withheld
@@ -225,6 +246,17 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
     EXPECT_LE(j.at("dgps").at("rejected").get<int>(), 0.02 * j.at("dgps").at("epochs").get<int>());
     // (issue 14 asks 0.10 m, not reached: the bound guards what the defaults reach)
     EXPECT_LE(rms_h, 0.25);
+    // Static periods (README): the device at rest 408757-408770; held by hand while standing
+    // 408644-408651 (the GNSS speed is zero, the IMU shows the hand): found and not found.
+    const auto spans = static_spans_sow(j);
+    auto covered = [&](double a, double b) {
+        return std::any_of(spans.begin(), spans.end(), [&](const auto &s) { return s.first <= a && b <= s.second; });
+    };
+    auto touched = [&](double a, double b) {
+        return std::any_of(spans.begin(), spans.end(), [&](const auto &s) { return s.first < b && a < s.second; });
+    };
+    EXPECT_TRUE(covered(408758.0, 408769.0));
+    EXPECT_FALSE(touched(408645.0, 408650.0));
 }
 
 } // namespace
