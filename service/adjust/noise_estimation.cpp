@@ -257,7 +257,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
                                    const NoiseModel &centre) {
     FreeMask free;
     free.fill(true);
-    Run best = estimate_free(nodes, settings, start, centre, free, nullptr, true);
+    Run best = estimate_free(nodes, settings, start, centre, free, nullptr, false);
     // Akaike's rule for each DGPS error walk (noise_estimation.hpp): 2 (ln L - ln L_held) > 2
     std::array<bool, kNoiseGroups> held{};
     int iterations = best.estimate.iterations;
@@ -266,24 +266,19 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
         without[static_cast<std::size_t>(g)] = false;
         NoiseModel at_setting = best.estimate.model;
         at_setting.q[static_cast<std::size_t>(g)] = centre.q[static_cast<std::size_t>(g)];
-        const Run null = estimate_free(nodes, settings, at_setting, centre, without, &best.H_inv, false);
+        Run null = estimate_free(nodes, settings, at_setting, centre, without, &best.H_inv, false);
         iterations += null.estimate.iterations;
         if (2.0 * (best.log_likelihood - null.log_likelihood) < 2.0) {
             free = without;
             held[static_cast<std::size_t>(g)] = true;
-            best = estimate_free(nodes, settings, null.estimate.model, centre, free, &null.H_inv, true);
-            iterations += best.estimate.iterations;
+            best = std::move(null);
         }
     }
-    // the nodes are left filtered and smoothed with the last run; leave them at the estimate
+    // the std from the curvature at the estimate; leaves the nodes filtered and smoothed there
+    best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv, true);
     NoiseEstimate out = best.estimate;
-    out.iterations = iterations;
+    out.iterations = iterations + best.estimate.iterations;
     out.held = held;
-    FilterSettings fs = settings;
-    fs.q = out.model.q;
-    fs.r = out.model.r;
-    filter_nodes(nodes, fs);
-    smooth_nodes(nodes);
     return out;
 }
 

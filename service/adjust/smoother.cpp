@@ -552,7 +552,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     std::vector<Node> nodes;
     double prev_correction = 1e300;
     ScaleGroupsHeld held{};
-    bool scales_selected = false;
+    bool scales_selected = false, model_changed_before = false;
     for (int pass = 1;; ++pass) {
         const SmootherSetup current{
             setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
@@ -609,10 +609,12 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             next = est;
             r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 1.0, next);
         }
-        if (r.largest_correction > kMinShrink * prev_correction && r.largest_correction >= kRelinearizeBelow) {
-            // the last full step did not bring the nominal closer (it overshot where the problem
-            // is far from linear, e.g. a heading the data barely see): half a step (damped
-            // Gauss-Newton; Dennis & Schnabel 1983 §6.3)
+        if (!model_changed_before && r.largest_correction > kMinShrink * prev_correction &&
+            r.largest_correction >= 1.0) {
+            // the last full step did not bring the nominal closer and it is still more than its
+            // std away (it overshot where the problem is far from linear, e.g. a heading the data
+            // barely see): half a step (damped Gauss-Newton; Dennis & Schnabel 1983 §6.3). Near
+            // the solution the problem is linear and full steps are right.
             next = est;
             relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 0.5, next);
         }
@@ -625,6 +627,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             break;
         }
         prev_correction = r.largest_correction;
+        model_changed_before = model_changed; // a correction after a model change is no overshoot
         est = std::move(next);
     }
     r.noise = model;
