@@ -19,3 +19,6 @@ target_link_libraries(adjust_rejection_test PRIVATE geotraj_test_scenario)
 
 geotraj_test(adjust_imu_mounting_test imu_mounting_test.cpp)
 target_link_libraries(adjust_imu_mounting_test PRIVATE geotraj_test_processed_mission)
+
+geotraj_test(adjust_euler_std_test euler_std_test.cpp)
+target_link_libraries(adjust_euler_std_test PRIVATE geotraj_adjust)

@@ -97,11 +97,30 @@ TEST(NormalSystem, MatchesDenseSolveAndInverse) {
     }
 }
 
-TEST(NormalSystem, DampingShrinksTheStep) {
-    const Filled f = random_system(3, 2, 5);
-    const double full = f.sys.solve(0.0, false).dy.norm();
-    const double damped = f.sys.solve(1.0, false).dy.norm();
-    EXPECT_LT(damped, full);
+// The Levenberg-Marquardt solve is that of N + lambda diag(N), step and covariance; the
+// covariance the convergence test and the output use is the undamped one (lambda 0), which the
+// damping shrinks: |dx| / sigma with the damped sigma would read too large a step as small.
+TEST(NormalSystem, DampedSolveAndCovarianceAreThoseOfTheDampedMatrix) {
+    const Filled f = random_system(4, 3, 5);
+    const double lambda = 0.5;
+    Eigen::MatrixXd D = f.N;
+    D.diagonal() *= 1.0 + lambda;
+    const auto damped = f.sys.solve(lambda, true);
+    const Eigen::VectorXd dense = D.ldlt().solve(f.n);
+    EXPECT_LT((damped.dy - dense).norm() / dense.norm(), 1e-10);
+    const Eigen::MatrixXd inv_damped = D.inverse(), inv = f.N.inverse();
+    EXPECT_LT((damped.covariance.shared - inv_damped.bottomRightCorner(3, 3)).norm() / inv_damped.norm(), 1e-10);
+    const auto undamped = f.sys.solve(0.0, true);
+    for (int k = 0; k < 4; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        EXPECT_LT((damped.covariance.arc[ku] - inv_damped.block<9, 9>(9 * k, 9 * k)).norm() / inv_damped.norm(), 1e-10);
+        EXPECT_LT((undamped.covariance.arc[ku] - inv.block<9, 9>(9 * k, 9 * k)).norm() / inv.norm(), 1e-10);
+        // the damped variances are smaller, by about 1 / (1 + lambda) where an unknown is well determined
+        for (int i = 0; i < 9; ++i) {
+            EXPECT_LT(damped.covariance.arc[ku](i, i), undamped.covariance.arc[ku](i, i));
+        }
+    }
+    EXPECT_LT(damped.dy.norm(), undamped.dy.norm());
 }
 
 TEST(NormalSystem, NamesUnobservableSharedUnknowns) {
