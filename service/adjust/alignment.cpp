@@ -75,9 +75,7 @@ Alignment align_at(const std::vector<nav::ImuSample> &imu, std::span<const nav::
     const Eigen::Vector3d vel = dgps_velocity(dgps, t);
 
     nav::Euler att;
-    const auto period = std::find_if(static_periods.begin(), static_periods.end(),
-                                     [&](const TimeSpan &p) { return p.begin_utime <= t && t <= p.end_utime; });
-    if (period != static_periods.end()) {
+    if (const TimeSpan *period = period_at(static_periods, t)) {
         // Mean specific force and angular rate over the static IMU data from t on.
         Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero(), sw2 = dv;
         double T = 0.0;

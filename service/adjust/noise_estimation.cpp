@@ -108,10 +108,6 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
     return s;
 }
 
-} // namespace
-
-namespace {
-
 // Components held where they start (the other free): their step, gradient and curvature do not
 // count.
 using FreeMask = std::array<bool, kComponents>;

@@ -138,10 +138,12 @@ std::vector<TimeSpan> find_static_periods(std::span<const nav::ImuSample> imu, s
     return periods;
 }
 
-bool in_periods(const std::vector<TimeSpan> &periods, int64_t t) {
+const TimeSpan *period_at(const std::vector<TimeSpan> &periods, int64_t t) {
     const auto it = std::upper_bound(periods.begin(), periods.end(), t,
                                      [](int64_t v, const TimeSpan &p) { return v < p.begin_utime; });
-    return it != periods.begin() && t <= (it - 1)->end_utime;
+    return it != periods.begin() && t <= (it - 1)->end_utime ? &*(it - 1) : nullptr;
 }
+
+bool in_periods(const std::vector<TimeSpan> &periods, int64_t t) { return period_at(periods, t) != nullptr; }
 
 } // namespace geotraj::adjust

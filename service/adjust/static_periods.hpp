@@ -36,7 +36,10 @@ struct TimeSpan {
 std::vector<TimeSpan> find_static_periods(std::span<const nav::ImuSample> imu, std::span<const nav::DgpsFix> dgps,
                                           double gyro_bias_prior_radps);
 
-// True when t lies in one of the periods (sorted, disjoint).
+// The period t lies in (periods sorted and disjoint, as find_static_periods gives them), or null.
+const TimeSpan *period_at(const std::vector<TimeSpan> &periods, int64_t t);
+
+// True when t lies in one of the periods.
 bool in_periods(const std::vector<TimeSpan> &periods, int64_t t);
 
 } // namespace geotraj::adjust
