@@ -74,7 +74,8 @@ engine:
   dgps_correlated_std_m: 0.005,0.01
   dgps_correlation_time_s: 60
   # Zero-velocity updates in the static periods (found from the IMU and the DGPS together): the
-  # velocity observed as zero with this std per axis, m/s, every second; 0 turns them off.
+  # velocity observed as zero with this std per axis, m/s, every second, each with a zero
+  # angular-rate update (its std from the data); 0 turns both off.
   zupt_std_mps: 0.005
   # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
   # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.

@@ -65,6 +65,12 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
                              s.static_periods.size(), static_duration_s(s), static_cast<long long>(s.zupt_used),
                              static_cast<long long>(s.zupt_rejected));
     }
+    if (s.gyro_bias_at_rest_radps) {
+        const Eigen::Vector3d b = *s.gyro_bias_at_rest_radps / kDeg * 3600.0;
+        out += printf_string("gyro bias at rest: %.1f %.1f %.1f deg/h (the gyros do not show the earth rate: the "
+                             "biases start there)\n",
+                             b.x(), b.y(), b.z());
+    }
     out += printf_string("iterations: %d, converged: %s, rejection rounds: %d\n", s.iterations,
                          s.converged ? "yes" : "NO", s.rejection_rounds);
     out += printf_string("sigma0: %.4f (redundancy %lld); global test %s: v'Pv %.2f, accepted range [%.2f, %.2f]%s\n",
@@ -149,7 +155,10 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
     j["static_periods"] = {{"spans_utime_us", spans},
                            {"duration_s", static_duration_s(s)},
                            {"zupt_used", s.zupt_used},
-                           {"zupt_rejected", s.zupt_rejected}};
+                           {"zupt_rejected", s.zupt_rejected},
+                           {"gyro_bias_at_rest_deg_per_h", s.gyro_bias_at_rest_radps
+                                                               ? vector_json(*s.gyro_bias_at_rest_radps / kDeg * 3600.0)
+                                                               : nlohmann::ordered_json(nullptr)}};
     nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
     for (const adjust::ImuGap &g : s.imu_gaps) {
         gaps.push_back({{"after_utime_us", g.after_utime},

@@ -14,6 +14,7 @@ add_library(geotraj_adjust
     noise_estimation.cpp
     normal_system.cpp
     process_noise.cpp
+    rest_rates.cpp
     smoother.cpp
     smoother_nodes.cpp
     static_periods.cpp

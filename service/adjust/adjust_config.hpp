@@ -70,8 +70,9 @@ struct AdjustConfig {
     double dgps_correlation_time_s = 60.0;
     // Zero-velocity updates (smoother only): in the static periods (static_periods.hpp) the
     // velocity is observed as zero with this std per axis, m/s, once per smoother node (at
-    // least every second); 0 turns them off. A vehicle at rest on its wheels or gear sways by
-    // millimetres in a second (wind, people, engines).
+    // least every second), each with a zero angular-rate update (smoother.cpp); 0 turns both
+    // off. A vehicle at rest on its wheels or gear sways by millimetres in a second (wind,
+    // people, engines).
     double zupt_std_mps = 0.005;
 
     // DGPS: multiply the given std by this factor; velocities used as observations if present.

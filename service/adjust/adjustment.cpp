@@ -7,6 +7,7 @@
 #include "service/adjust/continuity.hpp"
 #include "service/adjust/input_check.hpp"
 #include "service/adjust/normal_system.hpp"
+#include "service/adjust/rest_rates.hpp"
 #include "service/adjust/smoother.hpp"
 #include "service/adjust/static_periods.hpp"
 #include "service/adjust/statistics.hpp"
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iomanip>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -27,10 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// v'Pv per degree of freedom above which a solution is taken to have started from a wrong
-// heading: a right one fits at sigma0 ~ 1 (sigma0^2 ~ 1), a wrong heading misses by metres
-// to kilometres in the turns.
-constexpr double kPoorFit = 100.0;
 // Corrections (in std) below which a step that fails to reduce v'Pv means convergence: the
 // forward-difference design matrix leaves small corrections that no step can remove (the
 // "largest correction" of the iteration log, printed by tests/adjust/accuracy_test.cpp).
@@ -209,6 +207,30 @@ public:
         return out;
     }
 
+    // The v'Pv the stochastic model expects of a solution: E(v'Pv) = tr(P Sigma_vv) (Koch 1999
+    // eq. 3.186), the redundancy when the observations' covariance is the weights' inverse. The
+    // IMU noise adds to each epoch's misclosure the wander of the true trajectory from the arc's
+    // deterministic one; the arc's initial values absorb its low frequencies, so take it at the
+    // Brownian-bridge time a(T - a)/T, as the output std do (arc_pass.cpp), weighted as the epoch.
+    double expected_ltpl(const Linearized &lin) const {
+        double extra = 0.0;
+        for (std::size_t k = 0; k < arcs_.size(); ++k) {
+            const ArcLinearization &a = lin.arcs[k];
+            const double T = static_cast<double>(arcs_[k].end_utime - arcs_[k].start_utime) * 1e-6;
+            for (const ObservationRow &row : a.rows) {
+                if (rejected_[row.dgps_index] || T <= 0.0) {
+                    continue;
+                }
+                const double t = static_cast<double>(input_.dgps[row.dgps_index].utime - arcs_[k].start_utime) * 1e-6;
+                const Matrix9d S = noise_at(a, t * (T - t) / T);
+                for (int i = 0; i < row.dim; ++i) {
+                    extra += row.w[i] * S(i, i);
+                }
+            }
+        }
+        return static_cast<double>(lin.observations - layout_.total()) + extra;
+    }
+
     void log(const std::string &s) const {
         if (log_) {
             log_(s);
@@ -318,7 +340,7 @@ private:
         if (layout_.arc_biases) {
             for (int m = 0; m < 6; ++m) {
                 const int c = kArcStates + m;
-                constrain(sys.diag(0)(c, c), sys.rhs_arc(0)[c], est.arc_bias[0][m], prior_std(m));
+                constrain(sys.diag(0)(c, c), sys.rhs_arc(0)[c], est.arc_bias[0][m] - prior_centre(m), prior_std(m));
                 for (int k = 1; k < layout_.arcs && frozen_; ++k) {
                     sys.diag(k)(c, c) += 1e12 * sys.diag(k)(c, c);
                 }
@@ -326,13 +348,16 @@ private:
         }
         for (int i = 0; i < S; ++i) {
             const int m = layout_.shared_param(i);
-            const double value = m >= 0 ? nav::imu_error_param(est.errors, m)
+            const double value = m >= 0 ? nav::imu_error_param(est.errors, m) - prior_centre(m)
                                         : est.lever_arm_b[i - layout_.lever_arm_offset()] -
                                               config_.lever_arm_m[i - layout_.lever_arm_offset()];
             constrain(sys.shared()(i, i), sys.rhs_shared()[i], value,
                       m >= 0 ? prior_std(m) : config_.lever_arm_prior_m);
         }
     }
+
+    // The a-priori value of sensor-error parameter m: zero but for the gyro biases a rest shows.
+    double prior_centre(int m) const { return m >= 3 && m < 6 ? input_.gyro_bias_prior_centre_radps[m - 3] : 0.0; }
 
     // The a-priori std of sensor-error parameter m.
     double prior_std(int m) const {
@@ -544,6 +569,18 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     validate(config);
     PreparedInput in = prepare_input(input, config);
     in.static_periods = find_static_periods(in.imu, in.dgps, config.gyro_bias_prior_radps);
+    std::string rest_note;
+    if (const RestMeans rest = rest_means(in.imu, in.static_periods);
+        rest.duration_s > 0.0 && !in.dgps.empty() && !shows_earth_rate(rest, in.dgps.front().pos.lat_rad)) {
+        // gyros too poor to show the earth rate: their biases start from, and are held to their
+        // prior about, what the rest shows (rest_rates.hpp)
+        in.gyro_bias_prior_centre_radps = gyro_bias_at_rest(rest, in.dgps.front().pos.lat_rad);
+        const Eigen::Vector3d b = in.gyro_bias_prior_centre_radps * 180.0 / M_PI * 3600.0;
+        std::ostringstream msg;
+        msg << std::fixed << std::setprecision(1) << "the gyro biases start from the rate at rest, " << b.x() << " "
+            << b.y() << " " << b.z() << " deg/h (the gyros do not show the earth rate)";
+        rest_note = msg.str();
+    }
     std::vector<Arc> arcs = make_arcs(in, config.arc_length_s);
     Adjuster adj(in, config, arcs, log, cancelled);
     const UnknownLayout &layout = adj.layout();
@@ -564,10 +601,16 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     AdjustResult result;
     AdjustSummary &sum = result.summary;
     sum.static_periods = in.static_periods;
+    if (!rest_note.empty()) {
+        sum.gyro_bias_at_rest_radps = in.gyro_bias_prior_centre_radps;
+    }
     Estimate est;
     est.lever_arm_b = config.lever_arm_m;
+    est.errors.gyro_bias_radps = in.gyro_bias_prior_centre_radps;
     if (layout.arc_biases) {
-        est.arc_bias.assign(arcs.size(), Eigen::Matrix<double, 6, 1>::Zero());
+        Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+        b.tail<3>() = in.gyro_bias_prior_centre_radps;
+        est.arc_bias.assign(arcs.size(), b);
     }
     for (std::size_t k = 0; k < arcs.size(); ++k) {
         if (k == 0 && input.initial_state) {
@@ -597,37 +640,71 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
             x = rotate_heading(x, config.initial_heading_offset_rad);
         }
     }
+    struct Start { // a start after stage 1
+        Estimate est;
+        int iterations = 0;
+        double ltpl = 0.0;     // v'Pv at the end of stage 1
+        double variance = 0.0; // v'Pv per degree of freedom there
+    };
     struct Attempt {
         Estimate est;
         Linearized lin;
         IterationResult it;
+        double stage1_ltpl = 0.0;
+        double stage1_variance = 0.0;
         double fit = 0.0; // v'Pv per degree of freedom
     };
-    auto solve_from = [&](Estimate e) {
+    auto stage1 = [&](Estimate e) {
         adj.set_frozen(true);
         Linearized l0 = adj.linearize(e);
         const IterationResult r0 = iterate(adj, e, l0, kStage1Iterations, 0.1);
         adj.set_frozen(false);
-        Linearized l = adj.linearize(e);
-        IterationResult r = iterate(adj, e, l, config.max_iterations, config.convergence_tolerance);
-        r.iterations += r0.iterations;
-        const double dof = std::max<double>(static_cast<double>(l.observations - layout.total()), 1.0);
-        const double fit = l.ltpl / dof;
-        return Attempt{std::move(e), std::move(l), r, fit};
+        const double f = std::max<double>(static_cast<double>(l0.observations - layout.total()), 1.0);
+        return Start{std::move(e), r0.iterations, l0.ltpl, l0.ltpl / f};
     };
-    Attempt best = solve_from(est);
+    auto stage2 = [&](Start s0) {
+        Linearized l = adj.linearize(s0.est);
+        IterationResult r = iterate(adj, s0.est, l, config.max_iterations, config.convergence_tolerance);
+        r.iterations += s0.iterations;
+        const double fit = l.ltpl / std::max<double>(static_cast<double>(l.observations - layout.total()), 1.0);
+        return Attempt{std::move(s0.est), std::move(l), r, s0.ltpl, s0.variance, fit};
+    };
+    Attempt best = stage2(stage1(est));
     sum.iterations += best.it.iterations;
-    adj.log("solved from the initial values: v'Pv per degree of freedom " + std::to_string(best.fit));
-    if (config.heading_search && best.fit > kPoorFit) {
+    // A start from a wrong heading misses by metres to kilometres in the turns: the heading search
+    // runs when v'Pv fails the global test's upper bound about the v'Pv the stochastic model
+    // expects (expected_ltpl), v'Pv taken as that expectation times chi^2(f)/f. The turned starts
+    // are judged by stage 1 (the initial values alone, the cheap passes): only the one that fits
+    // best there is solved in full, if it beats the start's stage 1 by more than one parameter's
+    // worth (the chi^2(1) quantile at the fit's own variance factor; a start turned into the same
+    // minimum differs by rounding).
+    const double dof = std::max<double>(static_cast<double>(best.lin.observations - layout.total()), 1.0);
+    const double poor_above =
+        adj.expected_ltpl(best.lin) / dof * chi2_quantile(1.0 - config.global_test_alpha / 2.0, dof);
+    adj.log("solved from the initial values: v'Pv " + std::to_string(best.lin.ltpl) + "; a heading search above " +
+            std::to_string(poor_above));
+    if (config.heading_search && best.lin.ltpl > poor_above) {
+        const double better_by = best.stage1_variance * chi2_quantile(1.0 - config.global_test_alpha, 1.0);
+        std::optional<Start> turned;
         for (int turn = 1; turn < 4; ++turn) {
             Estimate e = est;
             for (auto &x : e.arc_initial) {
                 x = rotate_heading(x, turn * M_PI / 2.0);
             }
-            Attempt a = solve_from(e);
+            Start a = stage1(std::move(e));
+            sum.iterations += a.iterations;
+            adj.log("heading search: start turned by " + std::to_string(90 * turn) + " deg: v'Pv " +
+                    std::to_string(a.ltpl) + " after stage 1 (the start's " + std::to_string(best.stage1_ltpl) + ")");
+            if (a.ltpl < (turned ? turned->ltpl : best.stage1_ltpl - better_by)) {
+                turned = std::move(a);
+            }
+        }
+        if (turned) {
+            turned->iterations = 0; // counted above
+            Attempt a = stage2(std::move(*turned));
             sum.iterations += a.it.iterations;
-            adj.log("heading search: start turned by " + std::to_string(90 * turn) + " deg fits with " +
-                    std::to_string(a.fit));
+            adj.log("heading search: the best turned start solved: v'Pv per degree of freedom " +
+                    std::to_string(a.fit) + " (the start's " + std::to_string(best.fit) + ")");
             if (a.fit < best.fit) {
                 best = std::move(a);
             }
@@ -861,6 +938,9 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     }
     if (!selection_note.empty()) {
         note << selection_note << ". ";
+    }
+    if (!rest_note.empty()) {
+        note << rest_note << ". ";
     }
     note << describe_input(in);
     sum.message = note.str();

@@ -2,6 +2,7 @@
 
 #include "service/adjust/adjust_error.hpp"
 #include "service/adjust/dgps_track.hpp"
+#include "service/adjust/rest_rates.hpp"
 #include "service/adjust/unknowns.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
@@ -21,10 +22,6 @@ namespace {
 // The static data used for levelling: at least this much, at most this much from t on, s.
 constexpr double kMinStatic_s = 10.0;
 constexpr double kMaxStatic_s = 120.0;
-// Gyros whose mean rate at rest misses the earth rate by more than this (plus 3 std of the
-// mean) cannot gyrocompass: the east bias they cannot show is of the same order, and a heading
-// error of b_E / (w_ie cos lat) follows (Groves eq. 5.104), 11 deg / cos lat at 3 deg/h.
-constexpr double kGyrocompassMisfit = 0.2 * nav::wgs84::kOmegaIe;
 // The first motion gives the heading when the antenna's speed exceeds this, m/s.
 constexpr double kMotionSpeed_mps = 1.0;
 
@@ -39,16 +36,6 @@ nav::Euler level_and_gyrocompass(const Eigen::Vector3d &f_b, const Eigen::Vector
     const double cos_yaw = w_b.x() * cp + w_b.y() * sr * sp + w_b.z() * cr * sp;
     e.yaw_rad = std::atan2(sin_yaw, cos_yaw);
     return e;
-}
-
-// The misfit of the mean angular rate w_b at rest (mean specific force f_b) to the earth rate:
-// its component along the vertical must be w_ie sin lat, its horizontal magnitude w_ie cos lat.
-double earth_rate_misfit(const Eigen::Vector3d &f_b, const Eigen::Vector3d &w_b, double lat_rad) {
-    const Eigen::Vector3d up = f_b.normalized(); // at rest the specific force points up
-    const double vertical = w_b.dot(up);
-    const double horizontal = (w_b - vertical * up).norm();
-    return std::max(std::abs(vertical - nav::wgs84::kOmegaIe * std::sin(lat_rad)),
-                    std::abs(horizontal - nav::wgs84::kOmegaIe * std::cos(lat_rad)));
 }
 
 // The heading of the first motion after t: the DGPS track where the speed first exceeds
@@ -76,32 +63,12 @@ Alignment align_at(const std::vector<nav::ImuSample> &imu, std::span<const nav::
 
     nav::Euler att;
     if (const TimeSpan *period = period_at(static_periods, t)) {
-        // Mean specific force and angular rate over the static IMU data from t on.
-        Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero(), sw2 = dv;
-        double T = 0.0;
-        int64_t n = 0;
-        const int64_t end = std::min(period->end_utime, t + nav::s_to_utime(kMaxStatic_s));
-        for (const auto &s : imu) {
-            if (s.utime <= t) {
-                continue;
-            }
-            if (s.utime > end) {
-                break;
-            }
-            dv += s.dvel_b;
-            dth += s.dtheta_b;
-            sw2 += (s.dtheta_b / s.dt_s).cwiseAbs2();
-            T += s.dt_s;
-            ++n;
-        }
-        if (T >= kMinStatic_s) {
-            const Eigen::Vector3d f_b = dv / T, w_b = dth / T;
-            att = level_and_gyrocompass(f_b, w_b);
-            // the std of the mean rate from the samples' own scatter
-            const double nd = static_cast<double>(n);
-            const double mean_std = std::sqrt(((sw2 / nd - w_b.cwiseAbs2()).cwiseMax(0.0) / nd).sum());
-            const double lat = dgps_position(dgps, t).lat_rad;
-            if (earth_rate_misfit(f_b, w_b, lat) <= kGyrocompassMisfit + 3.0 * mean_std) {
+        // the static IMU data from t on
+        const RestMeans rest =
+            rest_means(imu, {TimeSpan{t, std::min(period->end_utime, t + nav::s_to_utime(kMaxStatic_s))}});
+        if (rest.duration_s >= kMinStatic_s) {
+            att = level_and_gyrocompass(rest.f_b, rest.w_b);
+            if (shows_earth_rate(rest, dgps_position(dgps, t).lat_rad)) {
                 out.method = "static leveling and gyrocompassing";
             } else if (const auto heading = first_motion_heading(dgps, period->end_utime)) {
                 att.yaw_rad = *heading;

@@ -7,8 +7,8 @@
 //    least 10 s of IMU data from the time on): roll and pitch from the mean specific force,
 //    heading from the mean earth rate in the levelled frame (Groves §5.6.2, eq. 5.101-5.103).
 //    Gyrocompassing needs gyros far better than the earth rate (15 deg/h). Whether they are is
-//    read from the data: the mean rate at rest must match the earth rate's vertical component
-//    and horizontal magnitude within 3 deg/h (plus 3 std of the mean). Otherwise (MEMS) the
+//    read from the data: the mean rate at rest must be the earth rate (shows_earth_rate,
+//    rest_rates.hpp). Otherwise (MEMS) the
 //    heading is that of the first motion, the DGPS track where the speed first exceeds 1 m/s
 //    after the static period, and the adjustment corrects the rest;
 //  * otherwise attitude from the flight path: heading from the DGPS track, pitch from the

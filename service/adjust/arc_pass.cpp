@@ -49,6 +49,15 @@ Eigen::Vector3d euler_std(const Eigen::Quaterniond &q_bn, const Eigen::Matrix3d 
     return cov.diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 
+Matrix9d noise_at(const ArcLinearization &lin, double tau_s) {
+    if (lin.noise.empty()) {
+        return Matrix9d::Zero();
+    }
+    // the last entry at or before tau (the first when tau precedes them all)
+    const auto it = std::upper_bound(lin.noise_t_s.begin() + 1, lin.noise_t_s.end(), tau_s);
+    return lin.noise[static_cast<std::size_t>(it - lin.noise_t_s.begin()) - 1];
+}
+
 namespace {
 
 // The copies of one arc: 0 = nominal, 1..9 = the initial-state perturbations,
@@ -168,18 +177,6 @@ void accumulate(ArcLinearization &lin, const ObservationRow &row) {
     lin.n_s += WAs.transpose() * l;
     lin.ltpl += l.dot(w.cwiseProduct(l));
     lin.observations += d;
-}
-
-// The process-noise covariance at time tau from the arc start (nearest earlier table entry).
-Matrix9d noise_at(const ArcLinearization &lin, double tau_s) {
-    if (lin.noise.empty()) {
-        return Matrix9d::Zero();
-    }
-    std::size_t i = 0;
-    while (i + 1 < lin.noise_t_s.size() && lin.noise_t_s[i + 1] <= tau_s) {
-        ++i;
-    }
-    return lin.noise[i];
 }
 
 // The bridged IMU gap that time t lies in, or nullptr.

@@ -85,6 +85,9 @@ void accumulate_rows(const PassContext &ctx, ArcLinearization &lin);
 ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Estimate &estimate, int arc_index,
                                const OutputRequest *output = nullptr);
 
+// The process-noise covariance at time tau_s from the arc start: the table entry at or before it.
+Matrix9d noise_at(const ArcLinearization &lin, double tau_s);
+
 // The state at time t between two consecutive mechanization states: cubic Hermite in
 // position (using the velocities), linear in velocity, slerp in attitude.
 nav::NavState interpolate_state(const nav::NavState &a, const nav::NavState &b, int64_t t_utime);

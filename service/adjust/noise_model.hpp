@@ -17,7 +17,8 @@ namespace geotraj::adjust {
 // more than scatter, so a factor fitted to their scatter would undo the user's distrust (and
 // shared with the fixed fixes, it lets the correlated DGPS error take over the white one). The
 // zero-velocity updates of the static periods (static_periods.hpp) are a group of their own,
-// held at 1 too: their std is the setting zupt_std_mps.
+// held at 1 too: their std is the setting zupt_std_mps (and, for the zero angular-rate
+// updates that go with them, the rates' own scatter).
 enum DgpsGroup {
     kHorizontal = 0,
     kVertical = 1,

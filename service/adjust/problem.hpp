@@ -4,8 +4,9 @@
 #include "service/adjust/static_periods.hpp"
 #include "service/nav/dgps_fix.hpp"
 #include "service/nav/imu_sample.hpp"
-
 #include "service/nav/nav_state.hpp"
+
+#include <Eigen/Core>
 
 #include <array>
 #include <cstddef>
@@ -65,6 +66,9 @@ struct PreparedInput {
     double imu_clock_ppm = 0.0;
     bool imu_clock_corrected = false;
     std::vector<TimeSpan> static_periods; // where the vehicle stands still (static_periods.hpp)
+    // The centre of the gyro-bias prior, rad/s: zero, or the bias the static periods show when
+    // the gyros are too poor to show the earth rate (rest_rates.hpp).
+    Eigen::Vector3d gyro_bias_prior_centre_radps = Eigen::Vector3d::Zero();
 };
 
 } // namespace geotraj::adjust

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,9 @@ struct AdjustSummary {
     std::vector<TimeSpan> static_periods;
     int64_t zupt_used = 0;
     int64_t zupt_rejected = 0;
+    // The gyro bias the static periods show when the gyros are too poor to show the earth rate,
+    // rad/s: where the biases start and the centre of their prior (rest_rates.hpp).
+    std::optional<Eigen::Vector3d> gyro_bias_at_rest_radps;
     // The smoother's noise model in the units of the settings (arw_deg_per_sqrt_h,
     // vrw_mps_per_sqrt_h, gyro/accel bias instability at bias_correlation_time_s, and the DGPS
     // std factors): estimated from the data (noise_model estimate) or as set.

@@ -7,6 +7,7 @@
 #include "service/adjust/statistics.hpp"
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
+#include "service/nav/imu_errors.hpp"
 #include "service/nav/lever_arm.hpp"
 #include "service/nav/mechanization.hpp"
 
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace geotraj::adjust {
 
@@ -172,6 +174,50 @@ Observation zero_velocity_observation(const nav::NavState &x, double std_mps, co
     return o;
 }
 
+// The angular rates of a static period since the last zero-velocity update, for the zero
+// angular-rate update that goes with it (zero_rate_rows).
+struct RestRates {
+    Eigen::Vector3d dtheta_b = Eigen::Vector3d::Zero(); // sum of the raw increments, rad
+    Eigen::Vector3d dvel_b = Eigen::Vector3d::Zero();   // sum of the raw increments, m/s
+    Eigen::Vector3d sum_w = Eigen::Vector3d::Zero();    // sum of the samples' rates, rad/s
+    Eigen::Vector3d sum_w2 = Eigen::Vector3d::Zero();   // sum of their squares
+    double dt_s = 0.0;
+    int n = 0;
+
+    void add(const nav::ImuSample &sample) {
+        const Eigen::Vector3d w = sample.dtheta_b / sample.dt_s;
+        dtheta_b += sample.dtheta_b;
+        dvel_b += sample.dvel_b;
+        sum_w += w;
+        sum_w2 += w.cwiseAbs2();
+        dt_s += sample.dt_s;
+        ++n;
+    }
+};
+
+// The zero angular-rate update (Groves 2013 §15.3.3) added to the zero-velocity update o: at
+// rest the body turns with the earth, w_ib^b = C_bn^T w_ie^n, so the mean rate over the window,
+// corrected by the nominal sensor errors, minus that is y = b_nominal - b_true = -(gyro bias
+// error). Its variance is that of the window's mean, s^2 / n from the rates' own scatter (the
+// gyro noise as installed, with no setting). The heading does not show in the zero-velocity
+// updates, and this is what fixes the z-gyro bias, and so the heading drift, at rest.
+void add_zero_rate_rows(Observation &o, const RestRates &r, const nav::ImuErrors &errors, const Eigen::Matrix3d &C_bn,
+                        const Eigen::Vector3d &w_ie_n, const ErrorVector &u) {
+    nav::ImuSample window;
+    window.dt_s = r.dt_s;
+    window.dtheta_b = r.dtheta_b;
+    window.dvel_b = r.dvel_b;
+    const nav::ImuSample corrected = nav::remove_imu_errors(window, errors);
+    const double n = static_cast<double>(r.n);
+    const Eigen::Vector3d mean = r.sum_w / n;
+    const Eigen::Vector3d scatter = ((r.sum_w2 - n * mean.cwiseAbs2()) / (n - 1.0)).cwiseMax(0.0);
+    o.dim = 6;
+    o.y.tail<3>() = corrected.dtheta_b / r.dt_s - C_bn.transpose() * w_ie_n;
+    o.H.block<3, 3>(3, kSensorErrorStates + 3) =
+        -Eigen::Matrix3d::Identity() * u.segment<3>(kSensorErrorStates + 3).asDiagonal();
+    o.var.tail<3>() = scatter / n;
+}
+
 // One walk along the nominal trajectory, arc by arc in time order: the mechanization of each
 // arc from its adjusted initial values with its sensor errors, reported to the visitor as
 // samples (v.sample), propagation steps (v.step) and nodes (v.node). The start of a stretch
@@ -221,7 +267,10 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
 
         auto bridge = std::upper_bound(bridges.begin(), bridges.end(), arc.imu_begin,
                                        [](std::size_t i, const BridgeNoise &b) { return i < b.imu_end; });
-        double step_h = 0.0, since_node = 0.0, since_zupt = kZuptInterval_s;
+        double step_h = 0.0, since_node = 0.0;
+        // the second of rest being gathered, and the last one complete, not yet observed
+        RestRates rest;
+        std::optional<RestRates> rest_done;
         Eigen::Vector3d f_dt = Eigen::Vector3d::Zero(), dv_b = Eigen::Vector3d::Zero(), dth_b = dv_b;
         ErrorMatrix Q_bridge = ErrorMatrix::Zero();
         for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
@@ -234,7 +283,6 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
             dth_b += sample.dtheta_b;
             step_h += sample.dt_s;
             since_node += sample.dt_s;
-            since_zupt += sample.dt_s;
             if (bridge != bridges.end() && bridge->imu_end == i + 1) {
                 // the interpolated rates err by the same amount all through the gap
                 const BridgeVariance v = bridge_variance(*bridge);
@@ -253,10 +301,26 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
                 ++j;
             }
             const bool at_node = !node.obs.empty() || i + 1 == arc.imu_end || since_node >= kNodeInterval_s - 1e-9;
-            if (at_node && since_zupt >= kZuptInterval_s - 1e-9 && s.config.zupt_std_mps > 0.0 &&
-                in_periods(s.input.static_periods, sample.utime)) {
+            // Each whole second of rest (counted from the period's start, so the windows do not
+            // depend on where the nodes fall) gives one zero-velocity and zero angular-rate update,
+            // at the next node.
+            if (in_periods(s.input.static_periods, sample.utime)) {
+                rest.add(sample);
+                if (rest.dt_s >= kZuptInterval_s - 1e-9) {
+                    rest_done = rest;
+                    rest = RestRates{};
+                }
+            } else {
+                rest = RestRates{};
+                rest_done.reset();
+            }
+            if (at_node && rest_done && s.config.zupt_std_mps > 0.0) {
                 node.obs.push_back(zero_velocity_observation(ins.nav, s.config.zupt_std_mps, u));
-                since_zupt = 0.0;
+                if (rest_done->n > 2) {
+                    add_zero_rate_rows(node.obs.back(), *rest_done, errors, C, nav::earth_rate_n(ins.nav.pos.lat_rad),
+                                       u);
+                }
+                rest_done.reset();
             }
             if (at_node || step_h >= kStepLength_s - 1e-9) {
                 NominalStep ns;
@@ -563,9 +627,12 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         nodes = std::move(builder.nodes);
 
         FilterSettings fs;
-        // the sensor-error prior is about zero: its error is the nominal value
+        // the sensor-error prior is about zero (the gyro biases: about what a rest shows): its
+        // error is the nominal value less that
+        Eigen::Matrix<double, 12, 1> centre = Eigen::Matrix<double, 12, 1>::Zero();
+        centre.segment<3>(3) = setup.input.gyro_bias_prior_centre_radps;
         fs.prior_z.segment<12>(kSensorErrorStates) =
-            arc_sensor_errors(est, setup.layout, 0).cwiseQuotient(u.segment<12>(kSensorErrorStates));
+            (arc_sensor_errors(est, setup.layout, 0) - centre).cwiseQuotient(u.segment<12>(kSensorErrorStates));
         fs.dgps_tau_s = config.dgps_correlation_time_s;
         fs.prior_P = prior_std(config, held).cwiseQuotient(u).cwiseAbs2().asDiagonal();
         if (config.noise_model == NoiseModelMode::Estimate && pass <= kNoiseEstimatePasses) {

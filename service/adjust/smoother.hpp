@@ -31,7 +31,8 @@
 // more states (error_dynamics.hpp). Once the nominal is close, a scale-factor group the data do
 // not show (Akaike's rule on its Wald statistic) is held at zero for the runs that follow.
 // In the static periods (static_periods.hpp) the velocity is observed as zero once a second
-// (zero-velocity updates, zupt_std_mps).
+// (zero-velocity updates, zupt_std_mps), and with it the gyro biases by the mean rate over
+// that second less the earth rate (zero angular-rate updates, their std from the data).
 // The nominal is then moved to the smoothed solution (arc initial values, per-arc biases, scale
 // factors) and the smoother run again while that moves any of them by more than 0.1 std: an
 // iterated smoother (Gelb 1974 §6.1), which makes the result independent of how well the

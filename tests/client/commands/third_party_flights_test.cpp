@@ -244,8 +244,8 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
                 rms_h, max_h, std::sqrt(sum_v / n));
     EXPECT_TRUE(j.at("converged").get<bool>());
     EXPECT_LE(j.at("dgps").at("rejected").get<int>(), 0.02 * j.at("dgps").at("epochs").get<int>());
-    // (issue 14 asks 0.10 m, not reached: the bound guards what the defaults reach)
-    EXPECT_LE(rms_h, 0.25);
+    // (issue 14 asks 0.10 m, not reached: the bound guards what the defaults reach, 0.17 m)
+    EXPECT_LE(rms_h, 0.19);
     // Static periods (README): the device at rest 408757-408770; held by hand while standing
     // 408644-408651 (the GNSS speed is zero, the IMU shows the hand): found and not found.
     const auto spans = static_spans_sow(j);
