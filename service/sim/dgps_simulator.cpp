@@ -48,6 +48,7 @@ void validate(const DgpsSimConfig &c, int64_t dt_us, int64_t imu_dt_us) {
                 c.outlier_max_m >= c.outlier_min_m,
             "outlier size range must satisfy 0 <= min <= max");
     require(c.lever_arm_b_m.allFinite(), "lever arm must be finite");
+    require(c.offset_us >= 0 && c.offset_us < dt_us, "the fix time offset must be in [0, the fix interval)");
     for (const TimeInterval &o : c.outages) {
         require(std::isfinite(o.start_s) && std::isfinite(o.end_s) && o.start_s < o.end_s,
                 "outage [" + std::to_string(o.start_s) + ", " + std::to_string(o.end_s) + ") is empty or not finite");
@@ -70,7 +71,10 @@ DgpsSimResult simulate_dgps(const ReferenceTrajectory &traj, const DgpsSimConfig
     const int64_t imu_dt_us = interval_us(cfg.imu_rate_hz, "IMU");
     validate(cfg, dt_us, imu_dt_us);
     const double dt = static_cast<double>(dt_us) * 1e-6;
-    const auto n_epochs = static_cast<int64_t>(std::floor(traj.end_s() * 1e6 / static_cast<double>(dt_us) + 1e-9)) + 1;
+    const auto n_epochs =
+        static_cast<int64_t>(
+            std::floor((traj.end_s() * 1e6 - static_cast<double>(cfg.offset_us)) / static_cast<double>(dt_us) + 1e-9)) +
+        1;
 
     SimRng white_rng(cfg.seed, kStreamWhite);
     SimRng markov_rng(cfg.seed, kStreamMarkov);
@@ -91,7 +95,7 @@ DgpsSimResult simulate_dgps(const ReferenceTrajectory &traj, const DgpsSimConfig
     DgpsSimResult res;
     res.fixes.reserve(static_cast<std::size_t>(n_epochs));
     for (int64_t j = 0; j < n_epochs; ++j) {
-        const int64_t t_us = j * dt_us;
+        const int64_t t_us = j * dt_us + cfg.offset_us;
         const double t = static_cast<double>(t_us) * 1e-6;
         // the draws of this epoch, in the fixed order
         const Eigen::Vector3d white = cfg.noise_std_ned_m.cwiseProduct(white_rng.normal3());

@@ -24,8 +24,12 @@ struct TimeInterval {
 
 struct DgpsSimConfig {
     double rate_hz = 1.0;                  // fix rate; its interval must be a multiple of the IMU interval
-    double imu_rate_hz = 200.0;            // the IMU grid the epochs lie on
+    double imu_rate_hz = 200.0;            // the IMU grid the epochs lie on (but for offset_us)
     int64_t t0_utime = kDefaultSimT0Utime; // utime of the flight start
+    // The fixes' times after the flight start: j / rate_hz + offset_us. An offset that is not a
+    // multiple of the IMU interval puts every fix between two IMU samples, as a receiver's clock
+    // does; in [0, fix interval).
+    int64_t offset_us = 0;
     uint64_t seed = 2;
     Eigen::Vector3d noise_std_ned_m{0.05, 0.05, 0.08};        // white noise N, E, D
     Eigen::Vector3d gm_sigma_ned_m = Eigen::Vector3d::Zero(); // time-correlated error, stationary std

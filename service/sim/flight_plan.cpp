@@ -42,6 +42,22 @@ void validate_flight_plan(const FlightPlan &p) {
             "number of lines must be in [1, 10000] (got " + std::to_string(p.lines) + ")");
     require(std::isfinite(p.duration_s) && p.duration_s >= 0.0,
             "duration must be >= 0 (got " + std::to_string(p.duration_s) + " s)");
+    const double cruise_from_s = p.static_s > 0.0 ? p.static_s + p.accel_s : 0.0;
+    double previous_end_s = cruise_from_s, h_m = p.h0_m;
+    for (const HeightChange &c : p.height_changes) {
+        require(std::isfinite(c.start_s) && std::isfinite(c.duration_s) && std::isfinite(c.dh_m) &&
+                    c.duration_s > 0.0 && c.start_s >= previous_end_s,
+                "height changes must be finite, last > 0 s, lie in time order after the acceleration run and not "
+                "overlap (one at " +
+                    std::to_string(c.start_s) + " s)");
+        // the steepest rate, dh S'(1/2) / T with S'(1/2) = 15/8, below half the cruise speed
+        require(std::abs(c.dh_m) * 1.875 / c.duration_s < 0.5 * p.speed_mps,
+                "a height change of " + std::to_string(c.dh_m) + " m in " + std::to_string(c.duration_s) +
+                    " s is steeper than half the cruise speed");
+        h_m += c.dh_m;
+        require(h_m > -1000.0 && h_m < 50'000.0, "the height changes leave (-1000, 50000) m");
+        previous_end_s = c.start_s + c.duration_s;
+    }
 }
 
 } // namespace geotraj::sim

@@ -25,6 +25,27 @@ void check_time(double t_s, double end_s) {
     }
 }
 
+// The height and its first two time derivatives at t_s (FlightPlan::height_changes).
+struct Height {
+    double h_m = 0.0, hdot_mps = 0.0, hddot_mps2 = 0.0;
+};
+
+Height height_at(const FlightPlan &plan, double t_s) {
+    Height h{plan.h0_m, 0.0, 0.0};
+    for (const HeightChange &c : plan.height_changes) {
+        const double u = (t_s - c.start_s) / c.duration_s;
+        if (u >= 1.0) {
+            h.h_m += c.dh_m;
+        } else if (u > 0.0) {
+            // S = 10u^3 - 15u^4 + 6u^5, S' = 30u^2 (1 - u)^2, S'' = 60u (1 - u)(1 - 2u)
+            h.h_m += c.dh_m * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+            h.hdot_mps = c.dh_m * 30.0 * u * u * (1.0 - u) * (1.0 - u) / c.duration_s;
+            h.hddot_mps2 = c.dh_m * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (c.duration_s * c.duration_s);
+        }
+    }
+    return h;
+}
+
 } // namespace
 
 TrueState ReferenceTrajectory::at(double t_s) const {
@@ -60,7 +81,8 @@ TrueState ReferenceTrajectory::evaluate(const FlightSegment &seg, double tau_s, 
     const double eddot = Vdot * spsi + V * psidot * cpsi;
 
     // The geodetic mapping and its time derivatives (linear in n, e with constant factors).
-    const double h = plan_.h0_m;
+    const Height height = height_at(plan_, seg.t0_s + tau_s);
+    const double h = height.h_m, hdot = height.hdot_mps, hddot = height.hddot_mps2;
     const double lat = plan_.lat0_rad + p.ne_m.x() / M0h_m_;
     const double lon = plan_.lon0_rad + p.ne_m.y() / N0hcos_m_;
     const double latdot = ndot / M0h_m_, londot = edot / N0hcos_m_;
@@ -78,16 +100,21 @@ TrueState ReferenceTrajectory::evaluate(const FlightSegment &seg, double tau_s, 
     const double dM = 3.0 * nav::wgs84::kA * (1.0 - nav::wgs84::kE2) * nav::wgs84::kE2 * sl * cl / (w2 * w2 * w);
 
     // v^n = (latdot (M+h), londot (N+h) cos lat, -hdot)  (Groves eq. 2.111 solved for v)
-    const Eigen::Vector3d vel_n(latdot * (M + h), londot * (N + h) * cl, 0.0);
+    const Eigen::Vector3d vel_n(latdot * (M + h), londot * (N + h) * cl, -hdot);
     // its derivative by the chain rule, dM/dt = dM/dlat latdot, d cos lat/dt = -sin lat latdot
-    const Eigen::Vector3d acc_n(latddot * (M + h) + latdot * latdot * dM,
-                                londdot * (N + h) * cl + londot * latdot * (dN * cl - (N + h) * sl), 0.0);
+    const Eigen::Vector3d acc_n(latddot * (M + h) + latdot * (latdot * dM + hdot),
+                                londdot * (N + h) * cl + londot * ((latdot * dN + hdot) * cl - latdot * (N + h) * sl),
+                                -hddot);
 
     // Coordinated turn: roll = atan(x), x = V psidot / g0; rolldot = xdot / (1 + x^2).
     const double x = V * psidot / kStandardGravity;
     const double xdot = (Vdot * psidot + V * psiddot) / kStandardGravity;
-    const double roll = std::atan(x), pitch = 0.0, yaw = psi;
-    const double rolldot = xdot / (1.0 + x * x), pitchdot = 0.0, yawdot = psidot;
+    // The pitch follows the flight-path angle, tan(pitch) = hdot / V, so that
+    // pitchdot = (hddot V - hdot Vdot) / (V^2 + hdot^2); level (and at rest) it is zero.
+    const double pitch = V > 0.0 ? std::atan2(hdot, V) : 0.0;
+    const double pitchdot = V > 0.0 ? (hddot * V - hdot * Vdot) / (V * V + hdot * hdot) : 0.0;
+    const double roll = std::atan(x), yaw = psi;
+    const double rolldot = xdot / (1.0 + x * x), yawdot = psidot;
 
     const double sr = std::sin(roll), cr = std::cos(roll);
     const double sp = std::sin(pitch), cp = std::cos(pitch);

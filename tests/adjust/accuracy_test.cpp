@@ -118,15 +118,19 @@ Solved run(const Flight &f, const adjust::AdjustConfig &cfg, const char *label, 
     return r;
 }
 
+// Honest std (the band): RMS(error/std) over all epochs and components in [0.7, 1.4].
+void expect_honest(const test::Accuracy &a) {
+    EXPECT_GE(a.normalized_rms, 0.7);
+    EXPECT_LE(a.normalized_rms, 1.4);
+}
+
 void expect_s2_accuracy(const test::Accuracy &a) {
     EXPECT_LE(a.pos_rms_m, 0.03);
     EXPECT_LE(a.vel_rms_mps, 0.005);
     EXPECT_LE(a.rpy_rms_deg.x(), 0.002);
     EXPECT_LE(a.rpy_rms_deg.y(), 0.002);
     EXPECT_LE(a.rpy_rms_deg.z(), 0.005);
-    // honest std: the noise model (estimated) is the simulator's
-    EXPECT_GE(a.normalized_rms, 0.7);
-    EXPECT_LE(a.normalized_rms, 1.4);
+    expect_honest(a); // the noise model (estimated) is the simulator's
 }
 
 class NavigationFlight : public ::testing::Test {
@@ -354,8 +358,7 @@ TEST(AdjustAccuracy, S3TacticalMems) {
     EXPECT_LE(r.acc.rpy_rms_deg.x(), 0.03);
     EXPECT_LE(r.acc.rpy_rms_deg.y(), 0.03);
     EXPECT_LE(r.acc.rpy_rms_deg.z(), 0.2);
-    EXPECT_GE(r.acc.normalized_rms, 0.7);
-    EXPECT_LE(r.acc.normalized_rms, 1.4);
+    expect_honest(r.acc);
 }
 
 } // namespace
@@ -386,8 +389,7 @@ TEST(AdjustAccuracy, S8TimeCorrelatedDgpsErrors) {
                 w.acc.normalized_rms, r.acc.normalized_rms);
     EXPECT_GT(w.acc.normalized_rms, 1.4); // the test sees the dishonest std where they are
     EXPECT_TRUE(r.result.summary.converged);
-    EXPECT_GE(r.acc.normalized_rms, 0.7);
-    EXPECT_LE(r.acc.normalized_rms, 1.4);
+    expect_honest(r.acc);
     EXPECT_GE(r.result.summary.sigma0, 0.9);
     EXPECT_LE(r.result.summary.sigma0, 1.1);
     EXPECT_LE(r.result.summary.dgps_rejected, 0.005 * r.result.summary.dgps_epochs);
@@ -424,11 +426,148 @@ TEST(AdjustAccuracy, S9ShortFlightWhiteDgps) {
                 r.acc.pos_rms_ned_m.z() / t.acc.pos_rms_ned_m.z(), r.acc.pos_rms_m / t.acc.pos_rms_m);
     EXPECT_LE(r.acc.pos_rms_ned_m.z(), 1.15 * t.acc.pos_rms_ned_m.z());
     EXPECT_LE(r.acc.pos_rms_m, 1.1 * t.acc.pos_rms_m);
-    EXPECT_GE(r.acc.normalized_rms, 0.7);
-    EXPECT_LE(r.acc.normalized_rms, 1.4);
+    expect_honest(r.acc);
     EXPECT_NE(r.result.summary.message.find("vertical time-correlated DGPS error is held at its setting"),
               std::string::npos)
         << r.result.summary.message;
+}
+
+} // namespace
+
+namespace {
+
+// S10: a ground start with gyros that cannot gyrocompass. A tactical MEMS IMU (25 deg/h of
+// gyro bias, more than the earth rate's horizontal 9.9 deg/h at this latitude) stands still
+// for two minutes, then accelerates onto the lines. The alignment must see that the rate at
+// rest is not the earth rate and take the heading of the first motion (DGPS track); the
+// settings are the defaults, the grade told (imu_grade), so the noise is the estimate's.
+TEST(AdjustAccuracy, S10GroundStartHeadingFromTheFirstMotion) {
+    sim::ImuSimConfig imu = sim::imu_preset("tactical-mems");
+    imu.seed = 101;
+    imu.record_gm_history = true;
+    sim::FlightPlan plan = test::survey_plan(900.0, 3);
+    plan.static_s = 120.0;
+    const Flight f = test::simulate_flight(plan, imu, dgps_1hz(102));
+    adjust::AdjustConfig cfg;
+    adjust::apply_setting(cfg, "imu_grade", "tactical");
+    const Solved r = run(f, cfg, "S10");
+    const adjust::AdjustSummary &s = r.result.summary;
+    std::printf("S10: alignment '%s', %zu static period(s), heading rms %.4f deg\n", s.alignment_method.c_str(),
+                s.static_periods.size(), r.acc.rpy_rms_deg.z());
+    EXPECT_NE(s.alignment_method.find("first motion"), std::string::npos) << s.alignment_method;
+    ASSERT_EQ(s.static_periods.size(), 1U);
+    // The gyro biases start from what the rest shows: the true mean bias over the static period,
+    // but for the horizontal earth rate (at most w_ie cos lat) and the mean's noise (0.6 deg/h).
+    ASSERT_TRUE(s.gyro_bias_at_rest_radps.has_value());
+    Eigen::Vector3d truth = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (std::size_t k = 0; k < f.imu.samples.size() && f.imu.samples[k].utime <= s.static_periods[0].end_utime; ++k) {
+        truth += f.imu.report.errors.gyro_bias_radps + f.imu.report.gyro_gm_radps[k];
+        ++n;
+    }
+    truth /= n;
+    const Eigen::Vector3d diff_degph = (*s.gyro_bias_at_rest_radps - truth) / kDeg * 3600.0;
+    const double earth_h_degph = 15.041 * std::cos(plan.lat0_rad);
+    std::printf("S10: gyro bias at rest minus the true mean bias %.2f %.2f %.2f deg/h (horizontal earth rate %.1f)\n",
+                diff_degph.x(), diff_degph.y(), diff_degph.z(), earth_h_degph);
+    EXPECT_LE(diff_degph.head<2>().norm(), earth_h_degph + 2.0);
+    EXPECT_LE(std::abs(diff_degph.z()), 2.0);
+    // At rest the heading shows in no observation but the zero angular-rate updates, which fix
+    // the z-gyro bias (without them: 0.09 deg RMS over the static period)
+    double sum_sq = 0.0;
+    int epochs = 0;
+    for (const adjust::TrajectoryEpoch &e : r.result.trajectory) {
+        const double t = static_cast<double>(e.state.utime - f.imu_config.t0_utime) * 1e-6;
+        if (t > plan.static_s) {
+            break;
+        }
+        const nav::NavState x = sim::truth_state(f.traj, t, f.imu_config.t0_utime);
+        const double d = nav::wrap_pi(nav::quat_to_euler(e.state.q_bn).yaw_rad - nav::quat_to_euler(x.q_bn).yaw_rad);
+        sum_sq += d * d;
+        ++epochs;
+    }
+    const double static_yaw_rms_deg = std::sqrt(sum_sq / epochs) / kDeg;
+    std::printf("S10: heading RMS over the static period %.4f deg\n", static_yaw_rms_deg);
+    EXPECT_LE(static_yaw_rms_deg, 0.03);
+    EXPECT_TRUE(s.converged);
+    EXPECT_LE(s.dgps_rejected, 0.005 * s.dgps_epochs);
+    EXPECT_LE(r.acc.pos_rms_m, 0.035);
+    EXPECT_LE(r.acc.rpy_rms_deg.z(), 0.1);
+    expect_honest(r.acc);
+}
+
+// S11: DGPS fixes between IMU samples, with velocities. A receiver's clock is not the IMU's:
+// here every fix lies half an IMU interval (2.5 ms at 200 Hz) after a sample, at 2 Hz with
+// NED velocities. Taken at the nearest sample, a fix at 70 m/s would be 17.5 cm off along
+// track; the engine interpolates the mechanization to the fix's time (arc_pass.cpp,
+// smoother.cpp), so the solution must be as good as S2's and its std honest.
+TEST(AdjustAccuracy, S11DgpsBetweenImuSamplesWithVelocities) {
+    sim::DgpsSimConfig d = dgps_1hz(112);
+    d.rate_hz = 2.0;
+    d.offset_us = 2500;
+    d.with_velocity = true;
+    sim::ImuSimConfig imu = navigation_imu();
+    imu.seed = 111;
+    const Flight f = test::simulate_flight(test::survey_plan(1200.0, 4), imu, d);
+    for (const nav::DgpsFix &fix : f.dgps.fixes) {
+        ASSERT_NE((fix.utime - imu.t0_utime) % 5000, 0) << "a fix on the IMU grid";
+    }
+    const Solved r = run(f, navigation_config(), "S11");
+    EXPECT_TRUE(r.result.summary.converged);
+    EXPECT_LE(r.result.summary.dgps_rejected, 0.005 * r.result.summary.dgps_epochs);
+    expect_s2_accuracy(r.acc);
+    EXPECT_LE(r.acc.pos_rms_m, 0.016); // it reaches 0.014 m
+}
+
+// S12: a climb and a descent of 500 m (7.8 m/s at their steepest, the pitch following the
+// flight-path angle): the height channel, gravity's change with height and the transport rate
+// with a vertical velocity are exercised, which constant-height flights leave untouched.
+TEST(AdjustAccuracy, S12ClimbAndDescent) {
+    sim::FlightPlan plan = test::survey_plan(1200.0, 4);
+    plan.height_changes = {{60.0, 120.0, 500.0}, {680.0, 120.0, -500.0}};
+    sim::ImuSimConfig imu = navigation_imu();
+    imu.seed = 131;
+    const Flight f = test::simulate_flight(plan, imu, dgps_1hz(132));
+    const Solved r = run(f, navigation_config(), "S12");
+    EXPECT_TRUE(r.result.summary.converged);
+    EXPECT_LE(r.result.summary.dgps_rejected, 0.005 * r.result.summary.dgps_epochs);
+    expect_s2_accuracy(r.acc);
+}
+
+// S13: the g-sensitive gyro drift (paper eq. 17) in the data, 20 deg/h/g on the linear terms, with
+// the full error set estimated. A survey flight's specific force is nearly constant (g on the
+// z axis, 10 % more in the turns), so most terms stay at their prior: the test is that the
+// engine, given terms it can barely see, stays converged, accurate and honest, and that the
+// estimates agree with the truth as their std say (RMS of the normalized errors).
+TEST(AdjustAccuracy, S13GSensitiveGyroDrift) {
+    sim::ImuSimConfig imu = sim::imu_preset("tactical-mems");
+    imu.seed = 121;
+    const double g_sens = 20.0 * kDeg / 3600.0 / sim::kStandardGravity; // 20 deg/h/g in rad/s per m/s^2
+    nav::ImuErrors e;
+    e.accel_bias_mps2 = {1.2e-3, -0.8e-3, 1.5e-3};
+    e.gyro_bias_radps = Eigen::Vector3d(20.0, -15.0, 10.0) * kDeg / 3600.0;
+    e.accel_scale = {500e-6, -300e-6, 700e-6};
+    e.gyro_scale = {-400e-6, 600e-6, 300e-6};
+    e.gyro_g_sens.leftCols<3>() << 1.0, -1.0, 0.5, 0.7, 1.0, -1.0, -0.5, 0.8, 1.0;
+    e.gyro_g_sens.leftCols<3>() *= g_sens;
+    imu.errors = e;
+    const Flight f = test::simulate_flight(test::survey_plan(900.0, 4), imu, dgps_1hz(122));
+    adjust::AdjustConfig cfg;
+    adjust::apply_setting(cfg, "imu_grade", "tactical");
+    cfg.sensor_errors = nav::ImuErrorSet::Full;
+    const Solved r = run(f, cfg, "S13");
+    double sum_sq = 0.0;
+    for (int m = 12; m < 30; ++m) {
+        const auto &p = r.result.parameters[static_cast<std::size_t>(m)];
+        sum_sq += std::pow((p.value - nav::imu_error_param(e, m)) / p.std, 2);
+    }
+    const double normalized = std::sqrt(sum_sq / 18.0);
+    std::printf("S13: g-sensitive terms, RMS of (estimate - truth) / std %.2f\n", normalized);
+    EXPECT_TRUE(r.result.summary.converged);
+    EXPECT_LE(normalized, 1.5);
+    EXPECT_LE(r.acc.pos_rms_m, 0.03);
+    EXPECT_LE(r.acc.rpy_rms_deg.z(), 0.07);
+    expect_honest(r.acc);
 }
 
 } // namespace

@@ -20,10 +20,14 @@ struct Filled {
     Eigen::VectorXd n;
 };
 
-Filled random_system(int arcs, int shared, unsigned seed) {
+// With arc_biases the arc blocks hold 15 unknowns (9 initial values, then the arc's 6 biases,
+// tied between neighbouring arcs) and `sensor_errors` counts the biases too.
+Filled random_system(int arcs, int sensor_errors, unsigned seed, bool arc_biases = false) {
     UnknownLayout layout;
     layout.arcs = arcs;
-    layout.sensor_errors = shared;
+    layout.sensor_errors = sensor_errors;
+    layout.arc_biases = arc_biases;
+    const int B = layout.arc_block(), S = layout.shared();
     Filled f{NormalSystem(layout), Eigen::MatrixXd::Zero(layout.total(), layout.total()),
              Eigen::VectorXd::Zero(layout.total())};
     std::mt19937 rng(seed);
@@ -40,11 +44,11 @@ Filled random_system(int arcs, int shared, unsigned seed) {
     for (int k = 0; k < arcs; ++k) {
         for (int obs = 0; obs < 40; ++obs) {
             std::vector<int> cols;
-            for (int i = 0; i < 9; ++i) {
-                cols.push_back(9 * k + i);
+            for (int i = 0; i < B; ++i) {
+                cols.push_back(B * k + i);
             }
-            for (int s = 0; s < shared; ++s) {
-                cols.push_back(9 * arcs + s);
+            for (int s = 0; s < S; ++s) {
+                cols.push_back(B * arcs + s);
             }
             Eigen::MatrixXd A(1, cols.size());
             for (Eigen::Index i = 0; i < A.cols(); ++i) {
@@ -53,13 +57,13 @@ Filled random_system(int arcs, int shared, unsigned seed) {
             add(A, cols, g(rng));
         }
         if (k + 1 < arcs) {
-            for (int obs = 0; obs < 9; ++obs) {
+            for (int obs = 0; obs < B; ++obs) {
                 std::vector<int> cols;
-                for (int i = 0; i < 18; ++i) {
-                    cols.push_back(9 * k + i);
+                for (int i = 0; i < 2 * B; ++i) {
+                    cols.push_back(B * k + i);
                 }
-                Eigen::MatrixXd A(1, 18);
-                for (int i = 0; i < 18; ++i) {
+                Eigen::MatrixXd A(1, 2 * B);
+                for (int i = 0; i < 2 * B; ++i) {
                     A(0, i) = g(rng);
                 }
                 add(A, cols, g(rng));
@@ -68,15 +72,15 @@ Filled random_system(int arcs, int shared, unsigned seed) {
     }
     // copy the blocks
     for (int k = 0; k < arcs; ++k) {
-        f.sys.diag(k) = f.N.block<9, 9>(9 * k, 9 * k);
+        f.sys.diag(k) = f.N.block(B * k, B * k, B, B);
         if (k + 1 < arcs) {
-            f.sys.lower(k) = f.N.block<9, 9>(9 * (k + 1), 9 * k);
+            f.sys.lower(k) = f.N.block(B * (k + 1), B * k, B, B);
         }
-        f.sys.border(k) = f.N.block(9 * k, 9 * arcs, 9, shared);
-        f.sys.rhs_arc(k) = f.n.segment<9>(9 * k);
+        f.sys.border(k) = f.N.block(B * k, B * arcs, B, S);
+        f.sys.rhs_arc(k) = f.n.segment(B * k, B);
     }
-    f.sys.shared() = f.N.bottomRightCorner(shared, shared);
-    f.sys.rhs_shared() = f.n.tail(shared);
+    f.sys.shared() = f.N.bottomRightCorner(S, S);
+    f.sys.rhs_shared() = f.n.tail(S);
     return f;
 }
 
@@ -121,6 +125,22 @@ TEST(NormalSystem, DampedSolveAndCovarianceAreThoseOfTheDampedMatrix) {
         }
     }
     EXPECT_LT(damped.dy.norm(), undamped.dy.norm());
+}
+
+// Per-arc biases: 15 unknowns an arc, the scale factors shared.
+TEST(NormalSystem, PerArcBiasesMatchDenseSolveAndInverse) {
+    const Filled f = random_system(6, 12, 11, true);
+    const int B = 15, S = 6;
+    const auto sol = f.sys.solve(0.0, true);
+    const Eigen::VectorXd dense = f.N.ldlt().solve(f.n);
+    EXPECT_LT((sol.dy - dense).norm() / dense.norm(), 1e-10);
+    const Eigen::MatrixXd inv = f.N.inverse();
+    EXPECT_LT((sol.covariance.shared - inv.bottomRightCorner(S, S)).norm() / inv.norm(), 1e-10);
+    for (int k = 0; k < 6; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        EXPECT_LT((sol.covariance.arc[ku] - inv.block(B * k, B * k, B, B)).norm() / inv.norm(), 1e-10);
+        EXPECT_LT((sol.covariance.arc_shared[ku] - inv.block(B * k, B * 6, B, S)).norm() / inv.norm(), 1e-10);
+    }
 }
 
 TEST(NormalSystem, NamesUnobservableSharedUnknowns) {

@@ -43,6 +43,13 @@ FlightPlan full_plan(double spacing_m) {
     return p;
 }
 
+// full_plan with a climb of 300 m on the first line and a descent of 200 m through the first turn.
+FlightPlan climbing_plan() {
+    FlightPlan p = full_plan(3000.0);
+    p.height_changes = {{100.0, 60.0, 300.0}, {240.0, 60.0, -200.0}};
+    return p;
+}
+
 // A plan at rest for its whole duration.
 FlightPlan static_plan(double duration_s, double heading_rad) {
     FlightPlan p;
@@ -299,8 +306,9 @@ TEST(FlightPattern, DurationExtendsOrShortensTheFlight) {
 // ---- the reference trajectory is exact -------------------------------------------------
 
 TEST(ReferenceTrajectory, DerivativesMatchNumericalDifferentiation) {
-    for (double spacing : {3000.0, 5000.0}) {
-        const ReferenceTrajectory tr(full_plan(spacing));
+    for (const FlightPlan &plan : {full_plan(3000.0), full_plan(5000.0), climbing_plan()}) {
+        const double spacing = plan.line_spacing_m;
+        const ReferenceTrajectory tr(plan);
         const double h = 1e-3;
         double e_vel = 0.0, e_acc = 0.0, e_euler = 0.0, e_wnb = 0.0, e_rates = 0.0, e_force = 0.0;
         for (double t : random_times(tr, 3000, 2 * h)) {
@@ -328,9 +336,9 @@ TEST(ReferenceTrajectory, DerivativesMatchNumericalDifferentiation) {
             // the quaternion is the DCM
             EXPECT_LT((s.q_bn.toRotationMatrix() - s.C_bn).cwiseAbs().maxCoeff(), 2e-15);
         }
-        std::printf("spacing %.0f m, 3000 instants, h = %g s: |v - dpos/dt| %.2e m/s, |a - dv/dt| %.2e m/s^2, "
-                    "|euler rate - d/dt| %.2e rad/s, |w_nb - dq/dt| %.2e rad/s, w_in %.1e, f %.1e\n",
-                    spacing, h, e_vel, e_acc, e_euler, e_wnb, e_rates, e_force);
+        std::printf("spacing %.0f m, %zu height changes, 3000 instants, h = %g s: |v - dpos/dt| %.2e m/s, |a - dv/dt| "
+                    "%.2e m/s^2, |euler rate - d/dt| %.2e rad/s, |w_nb - dq/dt| %.2e rad/s, w_in %.1e, f %.1e\n",
+                    spacing, plan.height_changes.size(), h, e_vel, e_acc, e_euler, e_wnb, e_rates, e_force);
         EXPECT_LT(e_vel, 1e-6);
         EXPECT_LT(e_acc, 1e-6);
         EXPECT_LT(e_euler, 1e-8);
@@ -338,6 +346,27 @@ TEST(ReferenceTrajectory, DerivativesMatchNumericalDifferentiation) {
         EXPECT_LT(e_rates, 1e-16);
         EXPECT_LT(e_force, 1e-13);
     }
+}
+
+// The height changes: the heights between and after them, the climb rate's peak (15/8 dh / T
+// at mid-change) and the pitch of the flight-path angle there.
+TEST(ReferenceTrajectory, ClimbsAndDescentsFollowTheSmoothstep) {
+    const FlightPlan p = climbing_plan();
+    const ReferenceTrajectory tr(p);
+    EXPECT_EQ(tr.at(99.0).pos.h_m, p.h0_m);
+    EXPECT_NEAR(tr.at(200.0).pos.h_m, p.h0_m + 300.0, 1e-9);
+    EXPECT_NEAR(tr.at(400.0).pos.h_m, p.h0_m + 100.0, 1e-9);
+    const TrueState mid = tr.at(130.0);
+    EXPECT_NEAR(mid.pos.h_m, p.h0_m + 150.0, 1e-9);
+    EXPECT_NEAR(-mid.vel_n.z(), 1.875 * 300.0 / 60.0, 1e-9);
+    EXPECT_NEAR(mid.euler.pitch_rad, std::atan2(-mid.vel_n.z(), p.speed_mps), 1e-12);
+    EXPECT_NEAR(tr.at(270.0).vel_n.z(), 1.875 * 200.0 / 60.0, 1e-9);
+    FlightPlan steep = p;
+    steep.height_changes = {{100.0, 10.0, 300.0}};
+    EXPECT_THROW(validate_flight_plan(steep), std::invalid_argument);
+    FlightPlan early = p;
+    early.height_changes = {{50.0, 60.0, 100.0}}; // during the acceleration run
+    EXPECT_THROW(validate_flight_plan(early), std::invalid_argument);
 }
 
 TEST(ReferenceTrajectory, PlanarMappingAndTruthState) {
@@ -594,6 +623,27 @@ TEST(ImuSimulator, OneHourAt200HzIsFast) {
 }
 
 // ---- DGPS ------------------------------------------------------------------------------
+
+// A time offset puts every fix between two IMU samples, the position still the truth's at the
+// fix's own time; an offset outside [0, the fix interval) is refused.
+TEST(DgpsSimulator, OffsetPutsTheFixesBetweenImuSamples) {
+    FlightPlan p;
+    p.duration_s = 120.0;
+    const ReferenceTrajectory tr(p);
+    DgpsSimConfig c;
+    c.rate_hz = 2.0;
+    c.offset_us = 2500;
+    c.noise_std_ned_m.setZero();
+    const DgpsSimResult r = simulate_dgps(tr, c);
+    ASSERT_EQ(r.fixes.size(), 240u); // 0.0025 s to 119.5025 s
+    for (std::size_t j = 0; j < r.fixes.size(); ++j) {
+        EXPECT_EQ(r.fixes[j].utime - c.t0_utime, static_cast<int64_t>(j) * 500'000 + 2500);
+        const TrueState s = tr.at(utime_to_s(r.fixes[j].utime - c.t0_utime));
+        EXPECT_LT(ned_diff_m(s.pos, r.fixes[j].pos).norm(), 1e-6);
+    }
+    c.offset_us = 500'000;
+    EXPECT_THROW(simulate_dgps(tr, c), std::invalid_argument);
+}
 
 TEST(DgpsSimulator, NoiseOutagesAndEpochs) {
     FlightPlan p;
