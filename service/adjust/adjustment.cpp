@@ -570,11 +570,12 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     PreparedInput in = prepare_input(input, config);
     in.static_periods = find_static_periods(in.imu, in.dgps, config.gyro_bias_prior_radps);
     std::string rest_note;
-    if (const RestMeans rest = rest_means(in.imu, in.static_periods);
-        rest.duration_s > 0.0 && !in.dgps.empty() && !shows_earth_rate(rest, in.dgps.front().pos.lat_rad)) {
+    if (const auto bias = in.dgps.empty()
+                              ? std::nullopt
+                              : poor_gyro_bias_at_rest(in.imu, in.static_periods, in.dgps.front().pos.lat_rad)) {
         // gyros too poor to show the earth rate: their biases start from, and are held to their
         // prior about, what the rest shows (rest_rates.hpp)
-        in.gyro_bias_prior_centre_radps = gyro_bias_at_rest(rest, in.dgps.front().pos.lat_rad);
+        in.gyro_bias_prior_centre_radps = *bias;
         const Eigen::Vector3d b = in.gyro_bias_prior_centre_radps * 180.0 / M_PI * 3600.0;
         std::ostringstream msg;
         msg << std::fixed << std::setprecision(1) << "the gyro biases start from the rate at rest, " << b.x() << " "

@@ -52,4 +52,25 @@ Eigen::Vector3d gyro_bias_at_rest(const RestMeans &rest, double lat_rad) {
     return rest.w_b - nav::wgs84::kOmegaIe * std::sin(lat_rad) * up;
 }
 
+std::optional<Eigen::Vector3d> poor_gyro_bias_at_rest(std::span<const nav::ImuSample> imu,
+                                                      const std::vector<TimeSpan> &periods, double lat_rad) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double duration_s = 0.0;
+    for (const TimeSpan &p : periods) {
+        const RestMeans rest = rest_means(imu, {p});
+        if (rest.duration_s <= 0.0) {
+            continue;
+        }
+        if (shows_earth_rate(rest, lat_rad)) {
+            return std::nullopt;
+        }
+        sum += rest.duration_s * gyro_bias_at_rest(rest, lat_rad);
+        duration_s += rest.duration_s;
+    }
+    if (duration_s <= 0.0) {
+        return std::nullopt;
+    }
+    return sum / duration_s;
+}
+
 } // namespace geotraj::adjust

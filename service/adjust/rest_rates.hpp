@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -38,5 +39,12 @@ bool shows_earth_rate(const RestMeans &rest, double lat_rad);
 
 // The gyro bias a rest shows: the mean rate less the vertical earth rate, rad/s.
 Eigen::Vector3d gyro_bias_at_rest(const RestMeans &rest, double lat_rad);
+
+// The gyro bias the static periods show when none of them shows the earth rate (each is tested
+// on its own: the horizontal earth rate in body axes turns with the heading, so periods at
+// other headings would cancel it in a common mean): the periods' gyro_bias_at_rest weighted by
+// their durations. None when there is no period or one shows the earth rate (the gyros are good).
+std::optional<Eigen::Vector3d> poor_gyro_bias_at_rest(std::span<const nav::ImuSample> imu,
+                                                      const std::vector<TimeSpan> &periods, double lat_rad);
 
 } // namespace geotraj::adjust

@@ -196,13 +196,17 @@ struct RestRates {
 };
 
 // The zero angular-rate update (Groves 2013 §15.3.3) added to the zero-velocity update o: at
-// rest the body turns with the earth, w_ib^b = C_bn^T w_ie^n, so the mean rate over the window,
-// corrected by the nominal sensor errors, minus that is y = b_nominal - b_true = -(gyro bias
-// error). Its variance is that of the window's mean, s^2 / n from the rates' own scatter (the
-// gyro noise as installed, with no setting). The heading does not show in the zero-velocity
-// updates, and this is what fixes the z-gyro bias, and so the heading drift, at rest.
-void add_zero_rate_rows(Observation &o, const RestRates &r, const nav::ImuErrors &errors, const Eigen::Matrix3d &C_bn,
-                        const Eigen::Vector3d &w_ie_n, const ErrorVector &u) {
+// rest the body turns with the earth, w_ib^b = C_nb_true w_ie^n. With C_true = (I - [psi x]) C_bn
+// that is C_bn^T w_ie^n - C_bn^T [w_ie^n x] psi, and the window's mean rate corrected by the
+// nominal sensor errors is that plus b_true - b_nominal. So y = mean - C_bn^T w_ie^n
+// = -(gyro bias error) - C_bn^T [w_ie^n x] psi (the second term is gyrocompassing, which
+// matters only for gyros far better than the earth rate). Its variance is that of the window's
+// mean: the rates' own scatter s^2 / n (the gyro noise as installed), at least ARW^2 / T (white
+// rate noise of density ARW; quantized rates at rest can have no scatter at all). The heading
+// does not show in the zero-velocity updates, and this is what fixes the z-gyro bias, and so
+// the heading drift, at rest.
+void add_zero_rate_rows(Observation &o, const RestRates &r, const nav::ImuErrors &errors, double arw_rad_per_sqrt_s,
+                        const Eigen::Matrix3d &C_bn, const Eigen::Vector3d &w_ie_n, const ErrorVector &u) {
     nav::ImuSample window;
     window.dt_s = r.dt_s;
     window.dtheta_b = r.dtheta_b;
@@ -213,9 +217,10 @@ void add_zero_rate_rows(Observation &o, const RestRates &r, const nav::ImuErrors
     const Eigen::Vector3d scatter = ((r.sum_w2 - n * mean.cwiseAbs2()) / (n - 1.0)).cwiseMax(0.0);
     o.dim = 6;
     o.y.tail<3>() = corrected.dtheta_b / r.dt_s - C_bn.transpose() * w_ie_n;
+    o.H.block<3, 3>(3, 6) = -C_bn.transpose() * nav::skew(w_ie_n) * u.segment<3>(6).asDiagonal();
     o.H.block<3, 3>(3, kSensorErrorStates + 3) =
         -Eigen::Matrix3d::Identity() * u.segment<3>(kSensorErrorStates + 3).asDiagonal();
-    o.var.tail<3>() = scatter / n;
+    o.var.tail<3>() = (scatter / n).cwiseMax(arw_rad_per_sqrt_s * arw_rad_per_sqrt_s / r.dt_s);
 }
 
 // One walk along the nominal trajectory, arc by arc in time order: the mechanization of each
@@ -317,8 +322,8 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
             if (at_node && rest_done && s.config.zupt_std_mps > 0.0) {
                 node.obs.push_back(zero_velocity_observation(ins.nav, s.config.zupt_std_mps, u));
                 if (rest_done->n > 2) {
-                    add_zero_rate_rows(node.obs.back(), *rest_done, errors, C, nav::earth_rate_n(ins.nav.pos.lat_rad),
-                                       u);
+                    add_zero_rate_rows(node.obs.back(), *rest_done, errors, s.config.arw_rad_per_sqrt_s, C,
+                                       nav::earth_rate_n(ins.nav.pos.lat_rad), u);
                 }
                 rest_done.reset();
             }

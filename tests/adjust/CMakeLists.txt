@@ -22,3 +22,6 @@ target_link_libraries(adjust_imu_mounting_test PRIVATE geotraj_test_processed_mi
 
 geotraj_test(adjust_euler_std_test euler_std_test.cpp)
 target_link_libraries(adjust_euler_std_test PRIVATE geotraj_adjust)
+
+geotraj_test(adjust_rest_rates_test rest_rates_test.cpp)
+target_link_libraries(adjust_rest_rates_test PRIVATE geotraj_adjust)

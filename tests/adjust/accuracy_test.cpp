@@ -496,6 +496,22 @@ TEST(AdjustAccuracy, S10GroundStartHeadingFromTheFirstMotion) {
     expect_honest(r.acc);
 }
 
+// A noiseless IMU at rest: the rates have no scatter at all (as quantized rates can), and the
+// zero angular-rate updates take the variance of white rate noise at the settings' ARW instead
+// of none (a zero variance would make the innovation covariance singular).
+TEST(AdjustAccuracy, NoiselessRestGivesUsableZeroRateUpdates) {
+    sim::ImuSimConfig imu = sim::imu_preset("perfect");
+    imu.seed = 3;
+    sim::FlightPlan plan = test::survey_plan(600.0, 3);
+    plan.static_s = 60.0;
+    const Flight f = test::simulate_flight(plan, imu, dgps_1hz(4));
+    const Solved r = run(f, navigation_config(), "noiseless rest");
+    EXPECT_TRUE(r.result.summary.converged);
+    EXPECT_GT(r.result.summary.zupt_used, 50);
+    EXPECT_EQ(r.result.summary.zupt_rejected, 0);
+    EXPECT_LE(r.acc.pos_rms_m, 0.012);
+}
+
 // S11: DGPS fixes between IMU samples, with velocities. A receiver's clock is not the IMU's:
 // here every fix lies half an IMU interval (2.5 ms at 200 Hz) after a sample, at 2 Hz with
 // NED velocities. Taken at the nearest sample, a fix at 70 m/s would be 17.5 cm off along
