@@ -148,7 +148,7 @@ EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement
         h_mid += 0.5 * (x0.pos.h_m - s.nav_prev.pos.h_m);
     }
     EarthTerms tm = ref != nullptr && near(*ref, lat_mid, h_mid) ? earth_terms_near(*ref, lat_mid, h_mid, vel_mid)
-                                                                       : earth_terms(lat_mid, h_mid, vel_mid);
+                                                                 : earth_terms(lat_mid, h_mid, vel_mid);
 
     // Rotation of the n-frame over the interval, zeta = (w_ie + w_en) dt (Groves eq. 5.74).
     const Eigen::Vector3d zeta = (tm.w_ie_n + tm.w_en_n) * dt;
@@ -230,12 +230,10 @@ void advance(InsState &s, const ImuSample &corrected, Scheme scheme) {
     finish(s, corrected);
 }
 
-// True when two copies see the same corrected increments now and had the same before,
-// so they can share one BodyIncrement.
-bool same_body_input(const InsState &a, const ImuErrors &ea, const InsState &b, const ImuErrors &eb) {
-    return a.samples == b.samples && a.prev_dtheta_b == b.prev_dtheta_b && a.prev_dvel_b == b.prev_dvel_b &&
-           ea.accel_bias_mps2 == eb.accel_bias_mps2 && ea.gyro_bias_radps == eb.gyro_bias_radps &&
-           ea.accel_scale == eb.accel_scale && ea.gyro_scale == eb.gyro_scale && ea.gyro_g_sens == eb.gyro_g_sens;
+// True when two copies' sensor errors are the same, so that they correct a sample alike.
+bool same_errors(const ImuErrors &a, const ImuErrors &b) {
+    return a.accel_bias_mps2 == b.accel_bias_mps2 && a.gyro_bias_radps == b.gyro_bias_radps &&
+           a.accel_scale == b.accel_scale && a.gyro_scale == b.gyro_scale && a.gyro_g_sens == b.gyro_g_sens;
 }
 
 } // namespace
@@ -266,15 +264,23 @@ void mechanize_lockstep(std::span<InsState> states, std::span<const ImuErrors> e
         }
         return;
     }
-    // Copies with the same errors as their predecessor (e.g. the initial-value perturbations
-    // of the design matrix) reuse its corrected sample and body increment.
+    // Copies with the same errors as their predecessor and the same increments before this
+    // sample (the initial-value perturbations of the design matrix) reuse its corrected sample
+    // and body increment; the predecessor's inputs are compared as they were before its step.
     // All copies expand the earth terms about those of copy 0.
     ImuSample corrected;
     BodyIncrement body;
     EarthTerms ref{};
+    int before_samples = -1;
+    Eigen::Vector3d before_dtheta_b = Eigen::Vector3d::Zero(), before_dvel_b = Eigen::Vector3d::Zero();
     for (std::size_t k = 0; k < states.size(); ++k) {
         InsState &s = states[k];
-        if (k == 0 || !same_body_input(s, errors[k], states[k - 1], errors[k - 1])) {
+        const bool shared = k > 0 && s.samples == before_samples && s.prev_dtheta_b == before_dtheta_b &&
+                            s.prev_dvel_b == before_dvel_b && same_errors(errors[k], errors[k - 1]);
+        before_samples = s.samples;
+        before_dtheta_b = s.prev_dtheta_b;
+        before_dvel_b = s.prev_dvel_b;
+        if (!shared) {
             corrected = remove_imu_errors(raw, errors[k]);
             body = body_increment(corrected, s.prev_dtheta_b, s.prev_dvel_b);
         }

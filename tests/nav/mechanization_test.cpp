@@ -83,6 +83,58 @@ TEST(Mechanization, StationaryAtOtherLatitudesAndAttitudes) {
 
 // ---- lockstep ------------------------------------------------------------------------
 
+// Lockstep copies against the same copies stepped one by one: copy 0 exactly; the others to
+// the lockstep's expansion of the earth terms about copy 0 (velocity to vel_tol), and their
+// differences to copy 0, what the design matrix uses, to 1e-8 of themselves.
+void expect_lockstep_matches(const std::vector<InsState> &many, const std::vector<InsState> &single, double vel_tol) {
+    EXPECT_EQ(many[0].nav.pos.lat_rad, single[0].nav.pos.lat_rad);
+    EXPECT_EQ(many[0].nav.vel_n, single[0].nav.vel_n);
+    for (std::size_t k = 1; k < many.size(); ++k) {
+        const auto e = geotraj::test::nav_error(many[k].nav, single[k].nav);
+        EXPECT_LT(e.pos_ned_m.norm(), 1e-9) << k;
+        EXPECT_LT(e.vel_ned_mps.norm(), vel_tol) << k;
+        EXPECT_LT(e.att_rad, 1e-13) << k;
+        const auto d_many = geotraj::test::nav_error(many[k].nav, many[0].nav);
+        const auto d_single = geotraj::test::nav_error(single[k].nav, single[0].nav);
+        EXPECT_LT((d_many.pos_ned_m - d_single.pos_ned_m).norm(), 1e-8 * d_single.pos_ned_m.norm()) << k;
+    }
+}
+
+// Copies with the same sensor errors and other initial states (the design matrix's initial-value
+// perturbations) share the corrected sample and the body increment: still the single steps.
+TEST(Mechanization, LockstepWithSharedErrorsEqualsSingleSteps) {
+    NavState x0;
+    x0.pos = {0.85, 0.16, 1500.0};
+    x0.vel_n = {50.0, 40.0, -1.0};
+    x0.q_bn = euler_to_quat({0.1, 0.02, 0.7});
+    ImuErrors e;
+    e.accel_bias_mps2 = {1e-3, -2e-3, 5e-4};
+    e.gyro_scale = {1e-4, 0.0, -2e-4};
+    const std::vector<ImuErrors> errors(4, e);
+    std::vector<InsState> many;
+    for (int k = 0; k < 4; ++k) {
+        NavState x = x0;
+        x.pos.h_m += 1.0 * k;
+        x.vel_n.y() += 0.1 * k;
+        x.q_bn = euler_to_quat({0.1, 0.02, 0.7 + 1e-3 * k});
+        many.push_back(ins_start(x));
+    }
+    std::vector<InsState> single = many;
+    ImuSample s;
+    s.dt_s = 0.005;
+    for (int i = 1; i <= 2000; ++i) {
+        s.utime = i * 5000;
+        s.dtheta_b = Eigen::Vector3d(1e-4 * std::sin(0.01 * i), 2e-5, 1e-4 * std::cos(0.013 * i));
+        s.dvel_b = Eigen::Vector3d(0.01 * std::sin(0.02 * i), 0.002, -0.049);
+        mechanize_lockstep(many, errors, s, Scheme::TwoSample);
+        for (int k = 0; k < 4; ++k) {
+            mechanize(single[k], s, errors[k], Scheme::TwoSample);
+        }
+    }
+    // the initial states differ by up to 3 m and 0.3 m/s: the earth terms' expansion errs more
+    expect_lockstep_matches(many, single, 1e-10);
+}
+
 TEST(Mechanization, LockstepEqualsSingleSteps) {
     NavState x0;
     x0.pos = {0.85, 0.16, 1500.0};
@@ -108,19 +160,7 @@ TEST(Mechanization, LockstepEqualsSingleSteps) {
             }
         }
     }
-    // Copy 0 is computed exactly as a single step; the others expand the earth terms about it.
-    EXPECT_EQ(many[0].nav.pos.lat_rad, single[0].nav.pos.lat_rad);
-    EXPECT_EQ(many[0].nav.vel_n, single[0].nav.vel_n);
-    for (int k = 1; k < 5; ++k) {
-        const auto e = geotraj::test::nav_error(many[k].nav, single[k].nav);
-        EXPECT_LT(e.pos_ned_m.norm(), 1e-9) << k;
-        EXPECT_LT(e.vel_ned_mps.norm(), 1e-11) << k;
-        EXPECT_LT(e.att_rad, 1e-13) << k;
-        // what the design matrix uses: the difference to copy 0, to 1e-8 of itself
-        const auto d_many = geotraj::test::nav_error(many[k].nav, many[0].nav);
-        const auto d_single = geotraj::test::nav_error(single[k].nav, single[0].nav);
-        EXPECT_LT((d_many.pos_ned_m - d_single.pos_ned_m).norm(), 1e-8 * d_single.pos_ned_m.norm()) << k;
-    }
+    expect_lockstep_matches(many, single, 1e-11);
     // the copies really differ
     EXPECT_GT(std::abs(many[4].nav.pos.lat_rad - many[0].nav.pos.lat_rad), 1e-9);
 }
