@@ -217,8 +217,11 @@ public:
         for (std::size_t k = 0; k < arcs_.size(); ++k) {
             const ArcLinearization &a = lin.arcs[k];
             const double T = static_cast<double>(arcs_[k].end_utime - arcs_[k].start_utime) * 1e-6;
+            if (T <= 0.0) {
+                continue;
+            }
             for (const ObservationRow &row : a.rows) {
-                if (rejected_[row.dgps_index] || T <= 0.0) {
+                if (rejected_[row.dgps_index]) {
                     continue;
                 }
                 const double t = static_cast<double>(input_.dgps[row.dgps_index].utime - arcs_[k].start_utime) * 1e-6;
@@ -569,18 +572,12 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     validate(config);
     PreparedInput in = prepare_input(input, config);
     in.static_periods = find_static_periods(in.imu, in.dgps, config.gyro_bias_prior_radps);
-    std::string rest_note;
-    if (const auto bias = in.dgps.empty()
-                              ? std::nullopt
-                              : poor_gyro_bias_at_rest(in.imu, in.static_periods, in.dgps.front().pos.lat_rad)) {
-        // gyros too poor to show the earth rate: their biases start from, and are held to their
-        // prior about, what the rest shows (rest_rates.hpp)
-        in.gyro_bias_prior_centre_radps = *bias;
-        const Eigen::Vector3d b = in.gyro_bias_prior_centre_radps * 180.0 / M_PI * 3600.0;
-        std::ostringstream msg;
-        msg << std::fixed << std::setprecision(1) << "the gyro biases start from the rate at rest, " << b.x() << " "
-            << b.y() << " " << b.z() << " deg/h (the gyros do not show the earth rate)";
-        rest_note = msg.str();
+    // gyros too poor to show the earth rate: their biases start from, and are held to their
+    // prior about, what the rest shows (rest_rates.hpp)
+    const std::optional<Eigen::Vector3d> rest_bias =
+        in.dgps.empty() ? std::nullopt : poor_gyro_bias_at_rest(in.imu, in.static_periods, in.dgps.front().pos.lat_rad);
+    if (rest_bias) {
+        in.gyro_bias_prior_centre_radps = *rest_bias;
     }
     std::vector<Arc> arcs = make_arcs(in, config.arc_length_s);
     Adjuster adj(in, config, arcs, log, cancelled);
@@ -602,9 +599,7 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     AdjustResult result;
     AdjustSummary &sum = result.summary;
     sum.static_periods = in.static_periods;
-    if (!rest_note.empty()) {
-        sum.gyro_bias_at_rest_radps = in.gyro_bias_prior_centre_radps;
-    }
+    sum.gyro_bias_at_rest_radps = rest_bias;
     Estimate est;
     est.lever_arm_b = config.lever_arm_m;
     est.errors.gyro_bias_radps = in.gyro_bias_prior_centre_radps;
@@ -655,19 +650,22 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
         double stage1_variance = 0.0;
         double fit = 0.0; // v'Pv per degree of freedom
     };
+    // the degrees of freedom of a linearization, at least 1
+    auto dof_of = [&](const Linearized &l) {
+        return std::max<double>(static_cast<double>(l.observations - layout.total()), 1.0);
+    };
     auto stage1 = [&](Estimate e) {
         adj.set_frozen(true);
         Linearized l0 = adj.linearize(e);
         const IterationResult r0 = iterate(adj, e, l0, kStage1Iterations, 0.1);
         adj.set_frozen(false);
-        const double f = std::max<double>(static_cast<double>(l0.observations - layout.total()), 1.0);
-        return Start{std::move(e), r0.iterations, l0.ltpl, l0.ltpl / f};
+        return Start{std::move(e), r0.iterations, l0.ltpl, l0.ltpl / dof_of(l0)};
     };
     auto stage2 = [&](Start s0) {
         Linearized l = adj.linearize(s0.est);
         IterationResult r = iterate(adj, s0.est, l, config.max_iterations, config.convergence_tolerance);
         r.iterations += s0.iterations;
-        const double fit = l.ltpl / std::max<double>(static_cast<double>(l.observations - layout.total()), 1.0);
+        const double fit = l.ltpl / dof_of(l);
         return Attempt{std::move(s0.est), std::move(l), r, s0.ltpl, s0.variance, fit};
     };
     Attempt best = stage2(stage1(est));
@@ -679,7 +677,7 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     // best there is solved in full, if it beats the start's stage 1 by more than one parameter's
     // worth (the chi^2(1) quantile at the fit's own variance factor; a start turned into the same
     // minimum differs by rounding).
-    const double dof = std::max<double>(static_cast<double>(best.lin.observations - layout.total()), 1.0);
+    const double dof = dof_of(best.lin);
     const double poor_above =
         adj.expected_ltpl(best.lin) / dof * chi2_quantile(1.0 - config.global_test_alpha / 2.0, dof);
     adj.log("solved from the initial values: v'Pv " + std::to_string(best.lin.ltpl) + "; a heading search above " +
@@ -940,8 +938,12 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     if (!selection_note.empty()) {
         note << selection_note << ". ";
     }
-    if (!rest_note.empty()) {
-        note << rest_note << ". ";
+    if (rest_bias) {
+        const Eigen::Vector3d b = *rest_bias * 180.0 / M_PI * 3600.0;
+        std::ostringstream bias;
+        bias << std::fixed << std::setprecision(1) << b.x() << " " << b.y() << " " << b.z();
+        note << "the gyro biases start from the rate at rest, " << bias.str()
+             << " deg/h (the gyros do not show the earth rate). ";
     }
     note << describe_input(in);
     sum.message = note.str();

@@ -100,6 +100,23 @@ void expect_lockstep_matches(const std::vector<InsState> &many, const std::vecto
     }
 }
 
+// 2000 samples of a gentle manoeuvre at 200 Hz, stepped in lockstep (many) and one copy at a
+// time (single).
+void step_lockstep_and_single(std::vector<InsState> &many, std::vector<InsState> &single,
+                              const std::vector<ImuErrors> &errors) {
+    ImuSample s;
+    s.dt_s = 0.005;
+    for (int i = 1; i <= 2000; ++i) {
+        s.utime = i * 5000;
+        s.dtheta_b = Eigen::Vector3d(1e-4 * std::sin(0.01 * i), 2e-5, 1e-4 * std::cos(0.013 * i));
+        s.dvel_b = Eigen::Vector3d(0.01 * std::sin(0.02 * i), 0.002, -0.049);
+        mechanize_lockstep(many, errors, s, Scheme::TwoSample);
+        for (std::size_t k = 0; k < many.size(); ++k) {
+            mechanize(single[k], s, errors[k], Scheme::TwoSample);
+        }
+    }
+}
+
 // Copies with the same sensor errors and other initial states (the design matrix's initial-value
 // perturbations) share the corrected sample and the body increment: still the single steps.
 TEST(Mechanization, LockstepWithSharedErrorsEqualsSingleSteps) {
@@ -120,17 +137,7 @@ TEST(Mechanization, LockstepWithSharedErrorsEqualsSingleSteps) {
         many.push_back(ins_start(x));
     }
     std::vector<InsState> single = many;
-    ImuSample s;
-    s.dt_s = 0.005;
-    for (int i = 1; i <= 2000; ++i) {
-        s.utime = i * 5000;
-        s.dtheta_b = Eigen::Vector3d(1e-4 * std::sin(0.01 * i), 2e-5, 1e-4 * std::cos(0.013 * i));
-        s.dvel_b = Eigen::Vector3d(0.01 * std::sin(0.02 * i), 0.002, -0.049);
-        mechanize_lockstep(many, errors, s, Scheme::TwoSample);
-        for (int k = 0; k < 4; ++k) {
-            mechanize(single[k], s, errors[k], Scheme::TwoSample);
-        }
-    }
+    step_lockstep_and_single(many, single, errors);
     // the initial states differ by up to 3 m and 0.3 m/s: the earth terms' expansion errs more
     expect_lockstep_matches(many, single, 1e-10);
 }
@@ -147,19 +154,7 @@ TEST(Mechanization, LockstepEqualsSingleSteps) {
     }
     std::vector<InsState> many(5, ins_start(x0));
     std::vector<InsState> single(5, ins_start(x0));
-    ImuSample s;
-    s.dt_s = 0.005;
-    for (int i = 1; i <= 2000; ++i) {
-        s.utime = i * 5000;
-        s.dtheta_b = Eigen::Vector3d(1e-4 * std::sin(0.01 * i), 2e-5, 1e-4 * std::cos(0.013 * i));
-        s.dvel_b = Eigen::Vector3d(0.01 * std::sin(0.02 * i), 0.002, -0.049);
-        for (Scheme scheme : {Scheme::TwoSample}) {
-            mechanize_lockstep(many, errors, s, scheme);
-            for (int k = 0; k < 5; ++k) {
-                mechanize(single[k], s, errors[k], scheme);
-            }
-        }
-    }
+    step_lockstep_and_single(many, single, errors);
     expect_lockstep_matches(many, single, 1e-11);
     // the copies really differ
     EXPECT_GT(std::abs(many[4].nav.pos.lat_rad - many[0].nav.pos.lat_rad), 1e-9);
