@@ -7,6 +7,7 @@
 #include "service/adjust/continuity.hpp"
 #include "service/adjust/input_check.hpp"
 #include "service/adjust/normal_system.hpp"
+#include "service/adjust/parallel_for.hpp"
 #include "service/adjust/rest_rates.hpp"
 #include "service/adjust/smoother.hpp"
 #include "service/adjust/static_periods.hpp"
@@ -17,11 +18,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <iomanip>
+#include <memory>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 namespace geotraj::adjust {
 
@@ -53,39 +53,6 @@ struct Linearized {
     int64_t observations = 0;
 };
 
-// Runs fn(k) for every arc, spread over the worker threads; rethrows the first failure.
-template <typename Fn> void for_each_arc(int arcs, int threads, Fn fn) {
-    const int n = std::max(1, std::min(threads, arcs));
-    if (n == 1) {
-        for (int k = 0; k < arcs; ++k) {
-            fn(k);
-        }
-        return;
-    }
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(n));
-    for (int t = 0; t < n; ++t) {
-        pool.emplace_back([&, t] {
-            try {
-                for (int k = t; k < arcs; k += n) {
-                    fn(k);
-                }
-            } catch (...) {
-                errors[static_cast<std::size_t>(t)] = std::current_exception();
-            }
-        });
-    }
-    for (auto &th : pool) {
-        th.join();
-    }
-    for (auto &e : errors) {
-        if (e) {
-            std::rethrow_exception(e);
-        }
-    }
-}
-
 class Adjuster {
 public:
     Adjuster(const PreparedInput &input, const AdjustConfig &config, std::vector<Arc> arcs, const ProgressLog &log,
@@ -97,8 +64,7 @@ public:
         layout_.arc_biases = config.per_arc_biases && layout_.sensor_errors >= 6 && layout_.arcs > 1 &&
                              config.accel_bias_instability_mps2 > 0.0 && config.gyro_bias_instability_radps > 0.0;
         layout_.lever_arm = config.estimate_lever_arm;
-        threads_ =
-            config.threads > 0 ? config.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        threads_ = worker_threads(config.threads);
     }
 
     const UnknownLayout &layout() const { return layout_; }
@@ -112,7 +78,7 @@ public:
         const auto t0 = Clock::now();
         const PassContext ctx{input_, config_, layout_, rejected_, frozen_};
         Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0};
-        for_each_arc(layout_.arcs, threads_, [&](int k) {
+        parallel_for(0, layout_.arcs, threads_, [&](int k) {
             check_cancelled();
             lin.arcs[static_cast<std::size_t>(k)] = linearize_arc(ctx, arcs_[static_cast<std::size_t>(k)], est, k);
         });
@@ -172,7 +138,7 @@ public:
         const PassContext ctx{input_, config_, layout_, rejected_, false};
         std::vector<std::vector<TrajectoryEpoch>> parts(arcs_.size());
         const int64_t interval = config_.output_rate_hz > 0.0 ? std::llround(1e6 / config_.output_rate_hz) : 0;
-        for_each_arc(layout_.arcs, threads_, [&](int k) {
+        parallel_for(0, layout_.arcs, threads_, [&](int k) {
             check_cancelled();
             const auto ku = static_cast<std::size_t>(k);
             // Sigma = L L^T; a covariance that is only semi-definite at rounding level gets a
@@ -566,11 +532,46 @@ void update_scale_factors(AdjustResult &result, const SmootherResult &sm) {
     result.sensor_errors.gyro_scale = sm.scale_factors.tail<3>();
 }
 
-AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
-                         const CancelCheck &cancelled) {
+// At most one epoch per IMU sample, or per output interval.
+std::size_t epoch_bound(const std::vector<nav::ImuSample> &imu, const AdjustConfig &config) {
+    if (imu.empty()) {
+        return 0;
+    }
+    if (config.output_rate_hz <= 0.0) {
+        return imu.size() + 1;
+    }
+    const double span_s = static_cast<double>(imu.back().utime - imu.front().utime) * 1e-6;
+    return std::min(imu.size() + 1, static_cast<std::size_t>(std::max(span_s, 0.0) * config.output_rate_hz) + 2);
+}
+
+// What the output pass of a solution needs once it is the one chosen: the prepared input (shared
+// by all the solutions of a run) with this solution's static periods and gyro-bias centre, its
+// arcs and layout, and the smoothed nodes (or, without the smoother, the arcs' trajectory).
+struct PendingOutput {
+    PreparedInput *input = nullptr;
+    std::vector<TimeSpan> static_periods;
+    Eigen::Vector3d gyro_bias_prior_centre_radps = Eigen::Vector3d::Zero();
+    AdjustConfig config;
+    std::vector<Arc> arcs;
+    UnknownLayout layout;
+    SmoothedNodes smoothed;                  // with the smoother
+    std::vector<TrajectoryEpoch> trajectory; // without
+};
+
+// A solution of adjust_once: its result without the trajectory, and what writes that.
+struct Candidate {
+    AdjustResult result;
+    std::unique_ptr<PendingOutput> output;
+};
+
+// One solution from the prepared input `in` (prepare_input of `input` with settings that
+// prepare it as `config` would: the grades' presets and the estimated noise model do not
+// change it); sets in's static periods and gyro-bias centre for this config.
+Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustConfig &config, const ProgressLog &log,
+                      const CancelCheck &cancelled) {
     const auto t_start = Clock::now();
     validate(config);
-    PreparedInput in = prepare_input(input, config);
+    in.gyro_bias_prior_centre_radps.setZero();
     in.static_periods = find_static_periods(in.imu, in.dgps, config.gyro_bias_prior_radps);
     // gyros too poor to show the earth rate: their biases start from, and are held to their
     // prior about, what the rest shows (rest_rates.hpp)
@@ -597,6 +598,7 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     }
 
     AdjustResult result;
+    auto pending = std::make_unique<PendingOutput>();
     AdjustSummary &sum = result.summary;
     sum.static_periods = in.static_periods;
     sum.gyro_bias_at_rest_radps = rest_bias;
@@ -868,9 +870,10 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
         // smoother about the adjusted solution (smoother.hpp).
         const auto t_smooth = Clock::now();
         const int64_t interval = config.output_rate_hz > 0.0 ? std::llround(1e6 / config.output_rate_hz) : 0;
-        const SmootherSetup setup{in, config, arcs, layout, est, interval, [&] { adj.check_cancelled(); }};
+        const SmootherSetup setup{
+            in, config, arcs, layout, est, interval, [&] { adj.check_cancelled(); }, worker_threads(config.threads)};
         SmootherResult sm = smooth_trajectory(setup);
-        result.trajectory = std::move(sm.trajectory);
+        pending->smoothed = std::move(sm.smoothed);
         result.residuals = std::move(sm.residuals);
         sum.observations = sm.observations;
         sum.redundancy = sm.redundancy;
@@ -917,12 +920,9 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
             }
         }
     } else {
-        result.trajectory = adj.output(est, lin, cov, variance_scale);
+        pending->trajectory = adj.output(est, lin, cov, variance_scale);
     }
 
-    // consecutive epochs across a break of the IMU data are not one trajectory
-    const double output_interval_s = config.output_rate_hz > 0.0 ? 1.0 / config.output_rate_hz : 0.0;
-    sum.continuity = continuity(result.trajectory, config.max_imu_gap_s + output_interval_s);
     sum.imu_samples = static_cast<int64_t>(in.imu.size()) - in.imu_missing;
     sum.imu_missing = in.imu_missing;
     sum.imu_gaps = in.gaps;
@@ -950,7 +950,56 @@ AdjustResult adjust_once(const AdjustInput &input, const AdjustConfig &config, c
     sum.mechanization_time_s = adj.pass_time();
     sum.solve_time_s = adj.solve_time();
     sum.processing_time_s = seconds_since(t_start);
-    return result;
+    pending->input = &in;
+    pending->static_periods = in.static_periods;
+    pending->gyro_bias_prior_centre_radps = in.gyro_bias_prior_centre_radps;
+    pending->config = config;
+    pending->arcs = std::move(arcs);
+    pending->layout = layout;
+    return Candidate{std::move(result), std::move(pending)};
+}
+
+// The output pass of the chosen solution: its trajectory to the sink (or into the result),
+// the continuity figures from the same stream; the output's inputs are released after.
+void deliver(Candidate &c, const TrajectorySink &sink) {
+    const auto t0 = Clock::now();
+    PendingOutput &p = *c.output;
+    PreparedInput &in = *p.input; // as the solution had it
+    in.static_periods = p.static_periods;
+    in.gyro_bias_prior_centre_radps = p.gyro_bias_prior_centre_radps;
+    AdjustResult &result = c.result;
+    AdjustSummary &sum = result.summary;
+    const AdjustConfig &config = p.config;
+    // consecutive epochs across a break of the IMU data are not one trajectory
+    const double output_interval_s = config.output_rate_hz > 0.0 ? 1.0 / config.output_rate_hz : 0.0;
+    ContinuityMeter meter(config.max_imu_gap_s + output_interval_s);
+    sum.trajectory_epochs = 0;
+    if (!sink) {
+        result.trajectory.reserve(epoch_bound(in.imu, config));
+    }
+    const TrajectorySink emit = [&](const TrajectoryEpoch &e) {
+        meter.add(e);
+        ++sum.trajectory_epochs;
+        if (sink) {
+            sink(e);
+        } else {
+            result.trajectory.push_back(e);
+        }
+    };
+    if (config.smoother) {
+        const int64_t interval = config.output_rate_hz > 0.0 ? std::llround(1e6 / config.output_rate_hz) : 0;
+        const SmootherSetup setup{
+            in, config, p.arcs, p.layout, p.smoothed.estimate, interval, {}, worker_threads(config.threads)};
+        write_smoothed_trajectory(setup, p.smoothed, emit);
+    } else {
+        for (const TrajectoryEpoch &e : p.trajectory) {
+            emit(e);
+        }
+    }
+    sum.continuity = meter.summary();
+    c.output.reset();
+    sum.output_time_s = seconds_since(t0);
+    sum.processing_time_s += sum.output_time_s;
 }
 
 // The settings with the noise model the smoother estimated, for the components the data
@@ -990,31 +1039,35 @@ std::optional<AdjustConfig> with_estimated_noise(const AdjustConfig &config, con
     return next;
 }
 
-AdjustResult adjust_with_noise_model(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
-                                     const CancelCheck &cancelled) {
-    AdjustResult first = adjust_once(input, config, log, cancelled);
+Candidate adjust_with_noise_model(const AdjustInput &input, PreparedInput &in, const AdjustConfig &config,
+                                  const ProgressLog &log, const CancelCheck &cancelled) {
+    Candidate first = adjust_once(input, in, config, log, cancelled);
     if (!config.smoother || config.noise_model != NoiseModelMode::Estimate) {
         return first;
     }
     // The least-squares stage weighs its continuity ties by the noise model; when the estimated
     // one differs clearly from the settings, adjust again with it, the smoother starting from it.
-    const std::optional<AdjustConfig> next = with_estimated_noise(config, first.noise_model, first.noise_model_std);
+    const std::optional<AdjustConfig> next =
+        with_estimated_noise(config, first.result.noise_model, first.result.noise_model_std);
     if (!next) {
         return first;
     }
     if (log) {
         log("adjusting again with the estimated noise model");
     }
-    AdjustResult second = adjust_once(input, *next, log, cancelled);
+    first.output.reset(); // not the solution: its input and nodes go before the second's are made
+    Candidate second_c = adjust_once(input, in, *next, log, cancelled);
+    AdjustResult &second = second_c.result;
     AdjustSummary &s = second.summary;
-    s.iterations += first.summary.iterations;
-    s.noise_iterations += first.summary.noise_iterations;
-    s.processing_time_s += first.summary.processing_time_s;
-    s.mechanization_time_s += first.summary.mechanization_time_s;
-    s.solve_time_s += first.summary.solve_time_s;
-    s.smoother_time_s += first.summary.smoother_time_s;
+    const AdjustSummary &f = first.result.summary;
+    s.iterations += f.iterations;
+    s.noise_iterations += f.noise_iterations;
+    s.processing_time_s += f.processing_time_s;
+    s.mechanization_time_s += f.mechanization_time_s;
+    s.solve_time_s += f.solve_time_s;
+    s.smoother_time_s += f.smoother_time_s;
     s.message = "adjusted twice: the second time with the noise model estimated in the first. " + s.message;
-    return second;
+    return second_c;
 }
 
 // A solution the settings suit: the smoother keeps at least 95 % of the DGPS epochs and its
@@ -1026,42 +1079,51 @@ bool settled(const AdjustSummary &s) {
 
 } // namespace
 
-AdjustResult run_adjustment(const AdjustInput &input, const AdjustConfig &config, const ProgressLog &log,
-                            const CancelCheck &cancelled) {
-    AdjustResult best = adjust_with_noise_model(input, config, log, cancelled);
-    best.summary.imu_grade = config.imu_grade ? to_string(*config.imu_grade) : "";
-    if (config.imu_grade || !config.smoother || config.noise_model != NoiseModelMode::Estimate ||
-        settled(best.summary)) {
-        return best;
+std::size_t expected_trajectory_epochs(const AdjustInput &input, const AdjustConfig &config) {
+    return epoch_bound(input.imu, config);
+}
+
+AdjustResult run_adjustment(AdjustInput input, const AdjustConfig &config, const ProgressLog &log,
+                            const CancelCheck &cancelled, const TrajectorySink &sink) {
+    validate(config);
+    // the input prepared once (its IMU samples moved, not copied): the solutions below differ
+    // in settings that do not change it; of `input` only the initial state is used after this
+    PreparedInput in = prepare_input(std::move(input), config);
+    Candidate best = adjust_with_noise_model(input, in, config, log, cancelled);
+    AdjustSummary *bs = &best.result.summary;
+    bs->imu_grade = config.imu_grade ? to_string(*config.imu_grade) : "";
+    if (!(config.imu_grade || !config.smoother || config.noise_model != NoiseModelMode::Estimate || settled(*bs))) {
+        // No grade was named and the settings do not suit the IMU: the presets of poorer grades
+        // in turn, until one does; the solution that keeps the most DGPS epochs otherwise.
+        double spent_s = bs->processing_time_s;
+        std::string tried = "the settings as given left " + std::to_string(bs->dgps_rejected) + " of " +
+                            std::to_string(bs->dgps_epochs) + " DGPS epochs rejected";
+        for (ImuGrade g : {ImuGrade::Tactical, ImuGrade::Mems, ImuGrade::Consumer}) {
+            AdjustConfig c = config;
+            apply_imu_grade(c, g);
+            if (log) {
+                log(tried + "; adjusting with the " + to_string(g) + " preset");
+            }
+            Candidate r = adjust_with_noise_model(input, in, c, log, cancelled);
+            AdjustSummary &rs = r.result.summary;
+            rs.imu_grade = to_string(g);
+            spent_s += rs.processing_time_s;
+            const bool better = rs.dgps_rejected < bs->dgps_rejected || settled(rs);
+            tried += ", the " + to_string(g) + " preset " + std::to_string(rs.dgps_rejected);
+            if (better) {
+                best = std::move(r);
+                bs = &best.result.summary;
+            }
+            if (settled(*bs)) {
+                break;
+            }
+        }
+        bs->processing_time_s = spent_s;
+        bs->message = "no imu_grade set: " + tried + "; the solution is the " +
+                      (bs->imu_grade.empty() ? "settings'" : bs->imu_grade + " preset's") + ". " + bs->message;
     }
-    // No grade was named and the settings do not suit the IMU: the presets of poorer grades
-    // in turn, until one does; the solution that keeps the most DGPS epochs otherwise.
-    double spent_s = best.summary.processing_time_s;
-    std::string tried = "the settings as given left " + std::to_string(best.summary.dgps_rejected) + " of " +
-                        std::to_string(best.summary.dgps_epochs) + " DGPS epochs rejected";
-    for (ImuGrade g : {ImuGrade::Tactical, ImuGrade::Mems, ImuGrade::Consumer}) {
-        AdjustConfig c = config;
-        apply_imu_grade(c, g);
-        if (log) {
-            log(tried + "; adjusting with the " + to_string(g) + " preset");
-        }
-        AdjustResult r = adjust_with_noise_model(input, c, log, cancelled);
-        r.summary.imu_grade = to_string(g);
-        spent_s += r.summary.processing_time_s;
-        const bool better = r.summary.dgps_rejected < best.summary.dgps_rejected || settled(r.summary);
-        tried += ", the " + to_string(g) + " preset " + std::to_string(r.summary.dgps_rejected);
-        if (better) {
-            best = std::move(r);
-        }
-        if (settled(best.summary)) {
-            break;
-        }
-    }
-    best.summary.processing_time_s = spent_s;
-    best.summary.message = "no imu_grade set: " + tried + "; the solution is the " +
-                           (best.summary.imu_grade.empty() ? "settings'" : best.summary.imu_grade + " preset's") +
-                           ". " + best.summary.message;
-    return best;
+    deliver(best, sink);
+    return std::move(best.result);
 }
 
 } // namespace geotraj::adjust

@@ -6,6 +6,7 @@
 #include "service/adjust/result.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace geotraj::adjust {
@@ -19,6 +20,20 @@ namespace geotraj::adjust {
 //   attitude increments of b -> c and a -> b, over three consecutive equally spaced epochs;
 //  max_position_std_step_m: max change of the position std (3D) between consecutive epochs.
 // Pairs of epochs further apart than max_interval_s (a break of the IMU data) are skipped.
+// The same figures as the trajectory streams past, epoch by epoch in time order (it keeps the
+// last two).
+class ContinuityMeter {
+public:
+    explicit ContinuityMeter(double max_interval_s) : max_interval_s_(max_interval_s) {}
+    void add(const TrajectoryEpoch &e);
+    const ContinuitySummary &summary() const { return c_; }
+
+private:
+    double max_interval_s_;
+    ContinuitySummary c_;
+    std::optional<TrajectoryEpoch> a_, b_; // the epoch before the last, the last
+};
+
 ContinuitySummary continuity(const std::vector<TrajectoryEpoch> &trajectory, double max_interval_s);
 
 } // namespace geotraj::adjust

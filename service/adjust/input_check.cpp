@@ -136,6 +136,11 @@ double fix_std_scale(const AdjustConfig &config, int fix_type) {
 } // namespace
 
 PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config) {
+    AdjustInput copy = input;
+    return prepare_input(std::move(copy), config);
+}
+
+PreparedInput prepare_input(AdjustInput &&input, const AdjustConfig &config) {
     if (input.imu.size() < 2) {
         throw AdjustError("no IMU data: the mission has " + std::to_string(input.imu.size()) + " IMU samples");
     }
@@ -146,13 +151,39 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
     const ClockCheck clock = check_imu_clock(input.imu, config.max_imu_gap_s);
     out.imu_clock_ppm = clock.ppm;
     out.imu_clock_corrected = clock.rescale;
-    out.imu.reserve(input.imu.size());
-    nav::ImuSample p;
-    for (std::size_t i = 0; i < input.imu.size(); ++i) {
-        nav::ImuSample s = input.imu[i];
+    auto rescaled = [&](nav::ImuSample s) {
         if (clock.rescale) {
             s.dt_s /= clock.ratio;
         }
+        return s;
+    };
+    // Without a gap to bridge the samples are prepared where they are (the input's storage
+    // becomes the prepared input's: one copy of a long flight, not two); bridging inserts
+    // samples, so then they are copied.
+    bool bridging = false;
+    for (std::size_t i = 1; i < input.imu.size() && !bridging; ++i) {
+        const auto [gap_s, missing] = interval_before(rescaled(input.imu[i - 1]), rescaled(input.imu[i]));
+        bridging = missing > 0 && gap_s <= config.max_imu_gap_s && input.imu[i].utime > input.imu[i - 1].utime;
+    }
+    std::vector<nav::ImuSample> source = std::move(input.imu);
+    std::size_t written = 0;
+    if (bridging) {
+        out.imu.reserve(source.size());
+    } else {
+        out.imu = std::move(source);
+    }
+    const std::vector<nav::ImuSample> &samples = bridging ? source : out.imu;
+    auto emit = [&](const nav::ImuSample &s) {
+        if (bridging) {
+            out.imu.push_back(s);
+        } else {
+            out.imu[written] = s;
+        }
+        ++written;
+    };
+    nav::ImuSample p;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const nav::ImuSample s = rescaled(samples[i]);
         if (i > 0) {
             if (s.utime <= p.utime) {
                 throw AdjustError("IMU time does not increase at " + format_gps_time(s.utime) +
@@ -161,17 +192,19 @@ PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config
             const auto [gap_s, missing] = interval_before(p, s);
             if (missing > 0 && gap_s > config.max_imu_gap_s) {
                 out.gaps.push_back({p.utime, missing, gap_s, false});
-                out.breaks.push_back(out.imu.size());
+                out.breaks.push_back(written);
             } else if (missing > 0) {
                 bridge(p, s, missing, out.imu);
+                written += static_cast<std::size_t>(missing);
                 out.gaps.push_back({p.utime, missing, gap_s, true});
                 out.bridge_noise.push_back(bridge_noise(p, s, gap_s, out.imu.size()));
                 out.imu_missing += missing;
             }
         }
-        out.imu.push_back(s);
+        emit(s);
         p = s;
     }
+    source = {};
     mount_imu(out.imu, config.imu_mounting); // sensor axes into body FRD
 
     // The IMU data cover [start of the first interval, last sample], less the breaks.

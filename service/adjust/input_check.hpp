@@ -12,6 +12,9 @@
 namespace geotraj::adjust {
 
 PreparedInput prepare_input(const AdjustInput &input, const AdjustConfig &config);
+// The same, the input's IMU samples moved into the prepared input (prepared where they are
+// unless a gap is bridged): the caller's input is left without them.
+PreparedInput prepare_input(AdjustInput &&input, const AdjustConfig &config);
 
 // The figures of the summary: gaps, clock and DGPS counts.
 InputFigures input_figures(const PreparedInput &input);

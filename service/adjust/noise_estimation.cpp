@@ -1,10 +1,14 @@
 #include "service/adjust/noise_estimation.hpp"
 
+#include "service/adjust/parallel_for.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 namespace geotraj::adjust {
 
@@ -45,28 +49,16 @@ Params to_params(const NoiseModel &m) {
     return phi;
 }
 
-// ln L and its gradient in phi, from filtered and smoothed nodes with model m.
 struct Score {
     double log_likelihood = 0.0;
     Params gradient = Params::Zero();
     std::array<int64_t, kDgpsGroups> r_count{};
 };
 
-Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood, double dgps_tau_s) {
+// The terms of nodes [begin, end) of the gradient below (the DGPS errors' prior aside).
+Score score_terms(const std::vector<Node> &nodes, std::size_t begin, std::size_t end, const NoiseModel &m) {
     Score s;
-    s.log_likelihood = log_likelihood;
-    {
-        // the DGPS errors' prior at the first node is their stationary variance, q tau / 2:
-        // in phi = ln q, 1/2 (E[e0^2] / var - 1) per state
-        const Node &n = nodes.front();
-        const Eigen::Vector3d var = dgps_prior_variance(m.q, dgps_tau_s);
-        for (int i = 0; i < 3; ++i) {
-            const int j = kDgpsErrorStates + i;
-            const double e2 = n.z_s[j] * n.z_s[j] + n.P_s(j, j);
-            s.gradient[i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk] += 0.5 * (e2 / var[i] - 1.0);
-        }
-    }
-    for (std::size_t k = 0; k < nodes.size(); ++k) {
+    for (std::size_t k = begin; k < end; ++k) {
         const Node &n = nodes[k];
         for (const Observation &o : n.obs) {
             if (o.rejected) {
@@ -98,11 +90,53 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
         const ErrorVector r = ldlt.solve(n.z_s - n.z_p);
         const ErrorMatrix A = ldlt.solve(n.P_p - n.P_s);
         const ErrorMatrix N = ldlt.solve(A.transpose());
-        for (int g = 0; g < kNoiseGroups; ++g) {
+        // in phi = ln q: q d/dq; each group's U only in the states it drives (IntervalNoise)
+        const auto r_driven = r.head<kDrivenStates>();
+        const auto N_driven = N.topLeftCorner<kDrivenStates, kDrivenStates>();
+        for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
             const auto gu = static_cast<std::size_t>(g);
-            const ErrorMatrix &U = n.Q[gu];
-            // in phi = ln q: q d/dq
-            s.gradient[g] += 0.5 * m.q[gu] * (r.dot(U * r) - U.cwiseProduct(N).sum());
+            const DrivenMatrix &U = n.Q.imu[gu];
+            s.gradient[g] += 0.5 * m.q[gu] * (r_driven.dot(U * r_driven) - U.cwiseProduct(N_driven).sum());
+        }
+        const auto r_dgps = r.tail<3>();
+        const auto N_dgps = N.bottomRightCorner<3, 3>();
+        for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
+            const auto gu = static_cast<std::size_t>(g);
+            const Eigen::Matrix3d &U = n.Q.dgps[gu - kDgpsHorizontalWalk];
+            s.gradient[g] += 0.5 * m.q[gu] * (r_dgps.dot(U * r_dgps) - U.cwiseProduct(N_dgps).sum());
+        }
+    }
+    return s;
+}
+
+// ln L and its gradient in phi, from filtered and smoothed nodes with model m; the nodes' terms
+// summed in fixed blocks (computed on `threads` threads), so the sum does not depend on them.
+Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood, double dgps_tau_s,
+            int threads) {
+    Score s;
+    s.log_likelihood = log_likelihood;
+    {
+        // the DGPS errors' prior at the first node is their stationary variance, q tau / 2:
+        // in phi = ln q, 1/2 (E[e0^2] / var - 1) per state
+        const Node &n = nodes.front();
+        const Eigen::Vector3d var = dgps_prior_variance(m.q, dgps_tau_s);
+        for (int i = 0; i < 3; ++i) {
+            const int j = kDgpsErrorStates + i;
+            const double e2 = n.z_s[j] * n.z_s[j] + n.P_s(j, j);
+            s.gradient[i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk] += 0.5 * (e2 / var[i] - 1.0);
+        }
+    }
+    constexpr std::size_t kBlock = 64;
+    const std::size_t blocks = (nodes.size() + kBlock - 1) / kBlock;
+    std::vector<Score> parts(blocks);
+    parallel_for(0, static_cast<int>(blocks), threads, [&](int b) {
+        const auto bu = static_cast<std::size_t>(b);
+        parts[bu] = score_terms(nodes, bu * kBlock, std::min(nodes.size(), (bu + 1) * kBlock), m);
+    });
+    for (const Score &p : parts) {
+        s.gradient += p.gradient;
+        for (std::size_t g = 0; g < s.r_count.size(); ++g) {
+            s.r_count[g] += p.r_count[g];
         }
     }
     return s;
@@ -138,7 +172,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         fs.r = m.r;
         const double ll = filter_nodes(nodes, fs);
         smooth_nodes(nodes);
-        sc = score(nodes, m, ll, fs.dgps_tau_s);
+        sc = score(nodes, m, ll, fs.dgps_tau_s, fs.threads);
         f = -ll + 0.5 * prior_w * (phi - phi0).cwiseProduct(mask).squaredNorm();
         grad = (-sc.gradient + prior_w * (phi - phi0)).cwiseProduct(mask);
     };
@@ -180,8 +214,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
     if (H_start != nullptr) {
         H_inv = mask.asDiagonal() * *H_start * mask.asDiagonal();
     } else {
-        H_inv = inverse_hessian(phi, grad);
-        evaluate(phi, f, grad, sc);
+        H_inv = inverse_hessian(phi, grad); // leaves the nodes elsewhere: the steps below evaluate anew
     }
     NoiseEstimate &est = out.estimate;
     for (est.iterations = 1; est.iterations <= kMaxIterations; ++est.iterations) {
@@ -250,10 +283,12 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
 } // namespace
 
 NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
-                                   const NoiseModel &centre) {
+                                   const NoiseModel &centre, const NoiseCurvature *start_curvature) {
+    static_assert(std::is_same_v<NoiseCurvature, ParamMatrix>);
     FreeMask free;
     free.fill(true);
-    Run best = estimate_free(nodes, settings, start, centre, free, nullptr, false);
+    Run best = estimate_free(nodes, settings, start, centre, free, start_curvature, false);
+    const ParamMatrix full_inverse_curvature = best.H_inv;
     // Akaike's rule for each DGPS error walk (noise_estimation.hpp): 2 (ln L - ln L_held) > 2
     std::array<bool, kNoiseGroups> held{};
     int iterations = best.estimate.iterations;
@@ -275,6 +310,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
     NoiseEstimate out = best.estimate;
     out.iterations = iterations + best.estimate.iterations;
     out.held = held;
+    out.full_inverse_curvature = full_inverse_curvature;
     return out;
 }
 

@@ -38,18 +38,27 @@
 
 namespace geotraj::adjust {
 
+// The inverse curvature of the objective in phi (the noise groups, then the DGPS factors).
+using NoiseCurvature = Eigen::Matrix<double, kNoiseGroups + kDgpsGroups, kNoiseGroups + kDgpsGroups>;
+
 struct NoiseEstimate {
     NoiseModel model;
     NoiseModelStd std;
     int iterations = 0;
     bool converged = false;
     std::array<bool, kNoiseGroups> held{}; // groups held at their settings by the model selection
+    // of the model with every group free, at its estimate: where an estimate about a nominal
+    // moved a little (the smoother's next run) can start instead of taking the curvature by
+    // differences again
+    NoiseCurvature full_inverse_curvature = NoiseCurvature::Zero();
 };
 
 // Estimates the noise model starting from `start`, with the prior about `centre` (the
 // settings' values). `settings` gives the state prior and the innovation test of the filter
 // runs; its q and r are replaced. Leaves the nodes filtered and smoothed with the estimate.
+// `start_curvature`, when given, is the first inverse curvature of the quasi-Newton steps
+// (an earlier estimate's full_inverse_curvature).
 NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
-                                   const NoiseModel &centre);
+                                   const NoiseModel &centre, const NoiseCurvature *start_curvature = nullptr);
 
 } // namespace geotraj::adjust

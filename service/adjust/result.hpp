@@ -115,16 +115,18 @@ struct AdjustSummary {
     double smoother_largest_correction = 0.0; // of its last run, in std
     std::string imu_grade;                    // the preset the solution used ("" = the settings as given)
     ContinuitySummary continuity;
-    std::string message; // notes for the user (convergence, bridged gaps)
+    int64_t trajectory_epochs = 0; // epochs the output pass delivered (to AdjustResult.trajectory or the sink)
+    std::string message;           // notes for the user (convergence, bridged gaps)
     double processing_time_s = 0.0;
     double mechanization_time_s = 0.0; // share of the time spent in passes over the IMU data
     double solve_time_s = 0.0;         // share spent forming and solving the normal equations
     double smoother_time_s = 0.0;      // share spent in the smoother (both of its passes)
+    double output_time_s = 0.0;        // share spent in the output pass, the trajectory's sink included
 };
 
 struct AdjustResult {
     AdjustSummary summary;
-    std::vector<TrajectoryEpoch> trajectory;
+    std::vector<TrajectoryEpoch> trajectory; // empty when run_adjustment was given a sink
     std::vector<DgpsResidual> residuals;
     nav::ImuErrors sensor_errors;
     Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();

@@ -2,6 +2,7 @@
 
 #include "service/adjust/adjust_error.hpp"
 #include "service/adjust/noise_estimation.hpp"
+#include "service/adjust/parallel_for.hpp"
 #include "service/adjust/process_noise.hpp"
 #include "service/adjust/smoother_nodes.hpp"
 #include "service/adjust/statistics.hpp"
@@ -223,17 +224,19 @@ void add_zero_rate_rows(Observation &o, const RestRates &r, const nav::ImuErrors
     o.var.tail<3>() = (scatter / n).cwiseMax(arw_rad_per_sqrt_s * arw_rad_per_sqrt_s / r.dt_s);
 }
 
-// One walk along the nominal trajectory, arc by arc in time order: the mechanization of each
-// arc from its adjusted initial values with its sensor errors, reported to the visitor as
-// samples (v.sample), propagation steps (v.step) and nodes (v.node). The start of a stretch
-// also goes to v.start (its initial state, before its node).
-template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
+// The walk along the nominal trajectory over arc k: the mechanization of the arc from its
+// adjusted initial values with its sensor errors, reported to the visitor as samples
+// (v.sample), propagation steps (v.step) and nodes (v.node). The start of a stretch also goes
+// to v.start (its initial state, before its node). A join's shift needs the end of arc k - 1
+// (prev_end); without it the shift's navigation part is left zero for the caller to set
+// (join_shift). Returns the arc's last nominal state.
+template <typename Visitor>
+nav::NavState walk_arc(const SmootherSetup &s, std::size_t k, Visitor &v, const nav::NavState *prev_end) {
     const auto &imu = s.input.imu;
     const auto &dgps = s.input.dgps;
     const auto &bridges = s.input.bridge_noise;
     const ErrorVector u = state_units();
-    nav::NavState prev_end;
-    for (std::size_t k = 0; k < s.arcs.size(); ++k) {
+    {
         if (s.check_cancel) {
             s.check_cancel();
         }
@@ -252,8 +255,8 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
         } else {
             // error = nominal - truth: moving the nominal by d moves the error by d
             start.kind = arc.after_break ? NodeKind::Break : NodeKind::Join;
-            if (!arc.after_break) {
-                start.shift.head<9>() = state_difference(x0, prev_end);
+            if (!arc.after_break && prev_end != nullptr) {
+                start.shift.head<9>() = state_difference(x0, *prev_end);
             }
             start.shift.segment<12>(kSensorErrorStates) =
                 arc_sensor_errors(s.estimate, s.layout, ki) - arc_sensor_errors(s.estimate, s.layout, ki - 1);
@@ -359,11 +362,48 @@ template <typename Visitor> void walk(const SmootherSetup &s, Visitor &v) {
                 v.node(node);
             }
         }
-        prev_end = ins.nav;
+        return ins.nav;
     }
 }
 
-// At most as many nodes as walk makes: one per DGPS epoch, one per second, two per arc.
+// The navigation part of the shift at the join into arc k (k > 0, not after a break): from
+// the end of arc k - 1 to arc k's start, scaled.
+Vector9d join_shift(const SmootherSetup &s, std::size_t k, const nav::NavState &prev_end) {
+    nav::NavState x0 = s.estimate.arc_initial[k];
+    x0.utime = s.arcs[k].start_utime;
+    return state_difference(x0, prev_end).cwiseQuotient(state_units().head<9>());
+}
+
+// One walk over all arcs in time order, the arcs `threads` at a time: each arc is walked into
+// its own visitor (make(k)), and the visitors are handed to merge(k, visitor, end of arc k - 1
+// or nullptr) in arc order, each wave's before the next starts, so that at most `threads`
+// arcs' worth of visitor state is held beside what the merges keep.
+template <typename Make, typename Merge>
+void walk_in_waves(const SmootherSetup &s, int threads, Make make, Merge merge) {
+    const int arcs = static_cast<int>(s.arcs.size());
+    const int wave = std::max(1, threads);
+    nav::NavState prev_end;
+    for (int k0 = 0; k0 < arcs; k0 += wave) {
+        const int k1 = std::min(arcs, k0 + wave);
+        std::vector<decltype(make(0))> visitors;
+        std::vector<nav::NavState> ends(static_cast<std::size_t>(k1 - k0));
+        visitors.reserve(static_cast<std::size_t>(k1 - k0));
+        for (int k = k0; k < k1; ++k) {
+            visitors.push_back(make(k));
+        }
+        parallel_for(k0, k1, wave, [&](int k) {
+            const auto i = static_cast<std::size_t>(k - k0);
+            ends[i] = walk_arc(s, static_cast<std::size_t>(k), visitors[i], nullptr);
+        });
+        for (int k = k0; k < k1; ++k) {
+            const auto i = static_cast<std::size_t>(k - k0);
+            merge(k, visitors[i], k > 0 ? &prev_end : nullptr);
+            prev_end = ends[i];
+        }
+    }
+}
+
+// At most as many nodes as the walk makes: one per DGPS epoch, one per second, two per arc.
 std::size_t node_count_bound(const SmootherSetup &s) {
     if (s.input.imu.empty()) {
         return 0;
@@ -372,15 +412,20 @@ std::size_t node_count_bound(const SmootherSetup &s) {
     return s.input.dgps.size() + static_cast<std::size_t>(span_s / kNodeInterval_s) + 2 * s.arcs.size() + 2;
 }
 
+// The same bound for arc k alone.
+std::size_t arc_node_count_bound(const SmootherSetup &s, std::size_t k) {
+    const Arc &a = s.arcs[k];
+    const double span_s = static_cast<double>(a.end_utime - a.start_utime) * 1e-6;
+    return a.dgps_end - a.dgps_begin + static_cast<std::size_t>(span_s / kNodeInterval_s) + 3;
+}
+
 // Pass 1: the nodes with their transitions and observations.
 struct NodeBuilder {
     const AdjustConfig &config;
     const std::vector<Arc> &arcs;
     std::vector<Node> nodes;
-    std::vector<std::size_t> arc_start; // the node of each arc's start
     ErrorMatrix Phi = ErrorMatrix::Identity();
-    std::array<ErrorMatrix, kNoiseGroups> Q = zero_noise_groups();
-    ErrorMatrix Q_fixed = ErrorMatrix::Zero();
+    IntervalNoise Q;
 
     void start(const nav::NavState &) {}
     void sample(const nav::NavState &) {}
@@ -394,23 +439,20 @@ struct NodeBuilder {
         Phi.topLeftCorner<kNb, kNb>() = A * Phi.topLeftCorner<kNb, kNb>();
         const double d = st.Phi(kDgpsErrorStates, kDgpsErrorStates);
         Phi.bottomRightCorner<3, 3>() *= d;
+        static_assert(kNb == kDrivenStates);
         for (int g = 0; g <= kGyroBiasWalk; ++g) {
-            auto q = Q[static_cast<std::size_t>(g)].topLeftCorner<kNb, kNb>();
+            DrivenMatrix &q = Q.imu[static_cast<std::size_t>(g)];
             q = A * q * A.transpose() + st.Q[static_cast<std::size_t>(g)].topLeftCorner<kNb, kNb>();
         }
         for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
-            auto q = Q[static_cast<std::size_t>(g)].bottomRightCorner<3, 3>();
+            Eigen::Matrix3d &q = Q.dgps[static_cast<std::size_t>(g - kDgpsHorizontalWalk)];
             q = d * d * q + st.Q[static_cast<std::size_t>(g)].bottomRightCorner<3, 3>();
         }
-        if (st.Q_fixed.any() || Q_fixed.any()) { // bridged samples only: their noise is in the navigation states
-            auto q = Q_fixed.topLeftCorner<kNb, kNb>();
-            q = A * q * A.transpose() + st.Q_fixed.topLeftCorner<kNb, kNb>();
+        if (st.Q_fixed.any() || Q.fixed.any()) { // bridged samples only: their noise is in the navigation states
+            Q.fixed = A * Q.fixed * A.transpose() + st.Q_fixed.topLeftCorner<kNb, kNb>();
         }
     }
     void node(const WalkNode &w) {
-        if (w.kind != NodeKind::Step) {
-            arc_start.push_back(nodes.size());
-        }
         Node &n = nodes.emplace_back();
         n.kind = w.kind;
         n.utime = w.utime;
@@ -419,33 +461,26 @@ struct NodeBuilder {
         if (w.kind == NodeKind::Step) {
             n.Phi = Phi;
             n.Q = Q;
-            n.Q_fixed = Q_fixed;
         } else if (w.kind == NodeKind::Break) {
             // the vehicle moved unobserved: fresh navigation states, the biases walk on
             n.Phi.topLeftCorner<9, 9>().setZero();
             const ErrorVector p = prior_std(config).cwiseQuotient(state_units());
-            n.Q_fixed.topLeftCorner<9, 9>() = p.head<9>().cwiseAbs2().asDiagonal();
+            n.Q.fixed.topLeftCorner<9, 9>() = p.head<9>().cwiseAbs2().asDiagonal();
             for (int g = kAccelBiasWalk; g <= kGyroBiasWalk; ++g) {
                 const int r = g == kAccelBiasWalk ? 9 : 12;
                 const double unit = state_units()[r];
-                n.Q[static_cast<std::size_t>(g)].block<3, 3>(r, r).diagonal().setConstant(w.gap_s / (unit * unit));
+                n.Q.imu[static_cast<std::size_t>(g)].block<3, 3>(r, r).diagonal().setConstant(w.gap_s / (unit * unit));
             }
             // and so do the DGPS errors: the Gauss-Markov process over the gap, exactly
             const double tau = config.dgps_correlation_time_s, decay = std::exp(-w.gap_s / tau);
             const double unit = state_units()[kDgpsErrorStates];
             const double per_density = 0.5 * tau * (1.0 - decay * decay) / (unit * unit);
             n.Phi.block<3, 3>(kDgpsErrorStates, kDgpsErrorStates).diagonal().setConstant(decay);
-            n.Q[kDgpsHorizontalWalk]
-                .block<2, 2>(kDgpsErrorStates, kDgpsErrorStates)
-                .diagonal()
-                .setConstant(per_density);
-            n.Q[kDgpsVerticalWalk](kDgpsErrorStates + 2, kDgpsErrorStates + 2) = per_density;
+            n.Q.dgps[0].topLeftCorner<2, 2>().diagonal().setConstant(per_density);
+            n.Q.dgps[1](2, 2) = per_density;
         }
         Phi.setIdentity();
-        for (auto &q : Q) {
-            q.setZero();
-        }
-        Q_fixed.setZero();
+        Q = IntervalNoise{};
     }
 };
 
@@ -468,16 +503,16 @@ TrajectoryEpoch corrected_epoch(const nav::NavState &x, const Vector9d &z_nav, c
 // steps, from the nodes' filtered and smoothed values) and every output sample corrected by
 // the smoothed error interpolated linearly in time between the steps around it.
 struct OutputWriter {
-    OutputWriter(const std::vector<Node> &n, const NoiseDensities &densities, int64_t interval, double variance_scale,
-                 std::vector<TrajectoryEpoch> &epochs)
-        : nodes(n), q(densities), interval_us(interval), scale(variance_scale), out(epochs) {}
+    OutputWriter(const std::vector<Node> &n, std::size_t first_node, const NoiseDensities &densities, int64_t interval,
+                 double variance_scale)
+        : nodes(n), q(densities), interval_us(interval), scale(variance_scale), next_node(first_node) {}
 
     const std::vector<Node> &nodes;
     const NoiseDensities &q;
-    const Vector9d u_nav = state_units().head<9>();
+    Vector9d u_nav = state_units().head<9>();
     int64_t interval_us = 0;
     double scale = 1.0;
-    std::vector<TrajectoryEpoch> &out;
+    std::vector<TrajectoryEpoch> out;
     std::size_t next_node = 0;
     int64_t last_slot = -1;
     std::vector<nav::NavState> samples;
@@ -619,19 +654,37 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     SmootherResult r;
     Estimate est = setup.estimate;
     std::vector<Node> nodes;
+    std::vector<std::size_t> arc_start;      // the node of each arc's start
+    std::optional<NoiseCurvature> curvature; // of the last noise estimate, to start the next
     double prev_correction = 1e300;
     ScaleGroupsHeld held{};
     bool scales_selected = false, model_changed_before = false;
     for (int pass = 1;; ++pass) {
-        const SmootherSetup current{
-            setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
-        NodeBuilder builder{config, setup.arcs, std::move(nodes), {}};
-        builder.nodes.clear(); // the last run's storage, its pages already mapped
-        builder.nodes.reserve(node_count_bound(setup));
-        walk(current, builder);
-        nodes = std::move(builder.nodes);
+        const SmootherSetup current{setup.input,        setup.config, setup.arcs,
+                                    setup.layout,       est,          setup.output_interval_us,
+                                    setup.check_cancel, setup.threads};
+        nodes.clear(); // the last run's storage, its pages already mapped
+        nodes.reserve(node_count_bound(setup));
+        arc_start.clear();
+        walk_in_waves(
+            current, setup.threads,
+            [&](int k) {
+                NodeBuilder b{config, setup.arcs, {}};
+                b.nodes.reserve(arc_node_count_bound(current, static_cast<std::size_t>(k)));
+                return b;
+            },
+            [&](int k, NodeBuilder &b, const nav::NavState *prev_end) {
+                const auto ku = static_cast<std::size_t>(k);
+                if (prev_end != nullptr && !setup.arcs[ku].after_break) {
+                    b.nodes.front().shift.head<9>() = join_shift(current, ku, *prev_end);
+                }
+                arc_start.push_back(nodes.size());
+                std::move(b.nodes.begin(), b.nodes.end(), std::back_inserter(nodes));
+                b.nodes = {};
+            });
 
         FilterSettings fs;
+        fs.threads = setup.threads;
         // the sensor-error prior is about zero (the gyro biases: about what a rest shows): its
         // error is the nominal value less that
         Eigen::Matrix<double, 12, 1> centre = Eigen::Matrix<double, 12, 1>::Zero();
@@ -651,7 +704,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             // both would be pulled to the rest level (on the real walk it took the horizontal DGPS
             // wander out of the model and rejected 14 fixes instead of 6).
             fs.use_zero_velocity = false;
-            const NoiseEstimate e = estimate_noise_model(nodes, fs, model, settings_model);
+            const NoiseEstimate e =
+                estimate_noise_model(nodes, fs, model, settings_model, curvature ? &*curvature : nullptr);
+            curvature = e.full_inverse_curvature;
             fs.use_zero_velocity = true;
             model = e.model;
             r.noise_std = e.std;
@@ -675,11 +730,11 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         run(far ? kGrossErrorAlpha : config.outlier_alpha);
         r.relinearizations = pass;
         Estimate next = est;
-        r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 1.0, next);
+        r.largest_correction = relinearize(nodes, arc_start, setup.layout, sensor_errors, 1.0, next);
         if (far && r.largest_correction < 1.0) {
             run(config.outlier_alpha); // close now: the same nodes, tested
             next = est;
-            r.largest_correction = relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 1.0, next);
+            r.largest_correction = relinearize(nodes, arc_start, setup.layout, sensor_errors, 1.0, next);
         }
         if (!model_changed_before && r.largest_correction > kMinShrink * prev_correction &&
             r.largest_correction >= 1.0) {
@@ -688,7 +743,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             // barely see): half a step (damped Gauss-Newton; Dennis & Schnabel 1983 §6.3). Near
             // the solution the problem is linear and full steps are right.
             next = est;
-            relinearize(nodes, builder.arc_start, setup.layout, sensor_errors, 0.5, next);
+            relinearize(nodes, arc_start, setup.layout, sensor_errors, 0.5, next);
         }
         bool model_changed = false;
         if (!scales_selected && r.largest_correction < 1.0 && sensor_errors >= 12) {
@@ -717,9 +772,6 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         r.scales_held = held;
     }
     const NoiseDensities q = model.q;
-    const SmootherSetup final_setup{
-        setup.input, setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel};
-
     r.rejected.assign(setup.input.dgps.size(), 0);
     Eigen::Vector3d sq = Eigen::Vector3d::Zero();
     int accepted = 0;
@@ -773,9 +825,38 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         }
     }
 
-    OutputWriter writer(nodes, q, setup.output_interval_us, r.variance_scale, r.trajectory);
-    walk(final_setup, writer);
+    r.smoothed.nodes = std::move(nodes);
+    r.smoothed.arc_start = std::move(arc_start);
+    r.smoothed.estimate = std::move(est);
+    r.smoothed.q = q;
+    r.smoothed.variance_scale = r.variance_scale;
     return r;
+}
+
+void write_smoothed_trajectory(const SmootherSetup &setup, const SmoothedNodes &smoothed, const TrajectorySink &sink) {
+    const SmootherSetup final_setup{setup.input,        setup.config,      setup.arcs,
+                                    setup.layout,       smoothed.estimate, setup.output_interval_us,
+                                    setup.check_cancel, setup.threads};
+    // the per-arc writers each start with a fresh slot; an arc's first epoch in the slot of
+    // the one before's last is dropped here, as one writer over all arcs would
+    const int64_t interval = setup.output_interval_us;
+    int64_t last_slot = -1;
+    walk_in_waves(
+        final_setup, setup.threads,
+        [&](int k) {
+            return OutputWriter(smoothed.nodes, smoothed.arc_start[static_cast<std::size_t>(k)], smoothed.q, interval,
+                                smoothed.variance_scale);
+        },
+        [&](int, OutputWriter &w, const nav::NavState *) {
+            for (const TrajectoryEpoch &e : w.out) {
+                const int64_t slot = interval > 0 ? e.state.utime / interval : e.state.utime;
+                if (slot != last_slot) {
+                    sink(e);
+                    last_slot = slot;
+                }
+            }
+            w.out = {};
+        });
 }
 
 } // namespace geotraj::adjust

@@ -56,6 +56,8 @@
 #include "service/adjust/noise_estimation.hpp"
 #include "service/adjust/problem.hpp"
 #include "service/adjust/result.hpp"
+#include "service/adjust/smoother_nodes.hpp"
+#include "service/adjust/trajectory_sink.hpp"
 
 #include <array>
 #include <cstdint>
@@ -71,11 +73,22 @@ struct SmootherSetup {
     const UnknownLayout &layout;
     const Estimate &estimate;           // the adjusted solution: the nominal trajectory
     int64_t output_interval_us = 0;     // 0 = every IMU sample
-    std::function<void()> check_cancel; // called before each arc of a pass; may throw
+    std::function<void()> check_cancel; // called before each arc of a pass (from its thread); may throw
+    int threads = 1;                    // the arcs' walks run this many at a time
+};
+
+// What the output pass needs of a smoother run: the smoothed nodes, the nominal they are
+// about, the noise model and the factor of the output variances.
+struct SmoothedNodes {
+    std::vector<Node> nodes;
+    std::vector<std::size_t> arc_start; // the node of each arc's start
+    Estimate estimate;                  // the nominal of the last run
+    NoiseDensities q{};
+    double variance_scale = 1.0;
 };
 
 struct SmootherResult {
-    std::vector<TrajectoryEpoch> trajectory;
+    SmoothedNodes smoothed;              // for write_smoothed_trajectory
     std::vector<DgpsResidual> residuals; // of every DGPS fix used, in time order
     std::vector<char> rejected;          // per DGPS fix
     int64_t observations = 0;            // DGPS components of the accepted epochs
@@ -101,7 +114,12 @@ struct SmootherResult {
 
 // Throws AdjustError when the smoother cannot run (an innovation covariance that is not
 // positive). The output std are scaled by sigma0^2 when the global test fails upward (the
-// rule of the least-squares stage).
+// rule of the least-squares stage). The trajectory itself comes from write_smoothed_trajectory.
 SmootherResult smooth_trajectory(const SmootherSetup &setup);
+
+// The output pass: every output epoch of the smoothed trajectory to the sink, in time order
+// (the arcs walked `setup.threads` at a time, at most that many arcs' epochs held). The setup's
+// estimate is ignored: the nominal is the smoothed nodes'.
+void write_smoothed_trajectory(const SmootherSetup &setup, const SmoothedNodes &smoothed, const TrajectorySink &sink);
 
 } // namespace geotraj::adjust

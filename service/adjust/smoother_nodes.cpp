@@ -36,7 +36,16 @@ ErrorMatrix combined_noise(const std::array<ErrorMatrix, kNoiseGroups> &Q, const
     return sum;
 }
 
-ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) { return combined_noise(n.Q, n.Q_fixed, q); }
+ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) {
+    ErrorMatrix sum = ErrorMatrix::Zero();
+    auto driven = sum.topLeftCorner<kDrivenStates, kDrivenStates>();
+    driven = n.Q.fixed;
+    for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
+        driven += q[static_cast<std::size_t>(g)] * n.Q.imu[static_cast<std::size_t>(g)];
+    }
+    sum.bottomRightCorner<3, 3>() = q[kDgpsHorizontalWalk] * n.Q.dgps[0] + q[kDgpsVerticalWalk] * n.Q.dgps[1];
+    return sum;
+}
 
 ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); }
 
@@ -104,15 +113,14 @@ void smooth_nodes(std::vector<Node> &nodes) {
     Node &last = nodes.back();
     last.z_s = last.z_f;
     last.P_s = last.P_f;
-    last.G.setZero();
     for (std::size_t k = nodes.size() - 1; k-- > 0;) {
         Node &n = nodes[k];
         const Node &next = nodes[k + 1];
         const Eigen::LDLT<ErrorMatrix> ldlt(next.P_p);
         // G = P_f(k) Phi^T P_p(k+1)^-1, from G^T = P_p(k+1)^-1 Phi P_f(k)
-        n.G = ldlt.solve(next.Phi * n.P_f).transpose();
-        n.z_s = n.z_f + n.G * (next.z_s - next.z_p);
-        n.P_s = symmetric(n.P_f + n.G * (next.P_s - next.P_p) * n.G.transpose());
+        const ErrorMatrix G = ldlt.solve(next.Phi * n.P_f).transpose();
+        n.z_s = n.z_f + G * (next.z_s - next.z_p);
+        n.P_s = symmetric(n.P_f + G * (next.P_s - next.P_p) * G.transpose());
     }
 }
 

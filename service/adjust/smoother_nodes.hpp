@@ -51,28 +51,41 @@ int variance_group(const Observation &o, int component);
 
 enum class NodeKind { Start, Step, Join, Break };
 
-// Noise matrices of all groups set to zero (Eigen's fixed-size matrices start uninitialized).
-inline std::array<ErrorMatrix, kNoiseGroups> zero_noise_groups() {
-    std::array<ErrorMatrix, kNoiseGroups> Q;
-    for (ErrorMatrix &m : Q) {
-        m.setZero();
+// The states the IMU noise reaches: the navigation states and the biases (error_dynamics.hpp).
+inline constexpr int kDrivenStates = 15;
+using DrivenMatrix = Eigen::Matrix<double, kDrivenStates, kDrivenStates>;
+
+// The process noise of an interval between nodes, per unit density of each group, in the
+// blocks it can reach (error_dynamics.hpp): the IMU groups the first 15 states, each DGPS
+// error walk only the three DGPS states (which couple to nothing); the scale factors have
+// none. A quarter of the full matrices a node would otherwise hold, and the filter, the
+// smoother and the noise estimation stream through the nodes.
+struct IntervalNoise {
+    std::array<DrivenMatrix, 4> imu;           // kVrw .. kGyroBiasWalk
+    std::array<Eigen::Matrix3d, 2> dgps;       // kDgpsHorizontalWalk, kDgpsVerticalWalk
+    DrivenMatrix fixed = DrivenMatrix::Zero(); // bridged IMU samples; the prior after a break
+    IntervalNoise() {
+        for (DrivenMatrix &m : imu) {
+            m.setZero();
+        }
+        for (Eigen::Matrix3d &m : dgps) {
+            m.setZero();
+        }
     }
-    return Q;
-}
+};
 
 // The interval from the previous node: z_p = Phi z + shift, P_p = Phi P Phi^T +
 // sum_g q_g Q_g + Q_fixed. After filter_nodes and smooth_nodes: predicted, filtered and
-// smoothed values, and the smoother gain G of the interval to the next node.
+// smoothed values.
 struct Node {
     NodeKind kind = NodeKind::Step;
     int64_t utime = 0;
     ErrorMatrix Phi = ErrorMatrix::Identity();
     ErrorVector shift = ErrorVector::Zero();
-    std::array<ErrorMatrix, kNoiseGroups> Q = zero_noise_groups();
-    ErrorMatrix Q_fixed = ErrorMatrix::Zero(); // bridged IMU samples; the prior after a break
+    IntervalNoise Q;
     std::vector<Observation> obs;
     ErrorVector z_p, z_f, z_s;
-    ErrorMatrix P_p, P_f, P_s, G;
+    ErrorMatrix P_p, P_f, P_s;
 };
 
 // sum_g q_g Q_g + Q_fixed: the process noise of groups Q (per unit density) with densities q.
@@ -92,6 +105,7 @@ struct FilterSettings {
     bool use_zero_velocity = true; // false: the zero-velocity updates are left out
     double crit3 = 0.0;            // innovation test: reject when T exceeds (0 = no test)
     double crit6 = 0.0;
+    int threads = 1; // for the noise model's score
 };
 
 // The stationary variance of each DGPS error state, q tau / 2 (Gelb 1974 eq. 3.8-6), in the
