@@ -87,14 +87,31 @@ int run_adjust(const AdjustOptions &o) {
     if (o.verbose) {
         log = [](const std::string &line) { std::cerr << line << "\n"; };
     }
-    const adjust::AdjustResult result = adjust::run_adjustment(input, config, log);
-
+    // the trajectory streams from the output pass into the CSV and the truth comparison; it
+    // is never held whole
+    std::optional<TrajectoryCsvWriter> csv;
     if (!o.out_path.empty()) {
-        write_trajectory_csv(o.out_path, result.trajectory);
+        csv.emplace(o.out_path); // before the adjustment: an unwritable path fails at once
+    }
+    std::optional<TruthComparer> comparer;
+    if (!o.truth_path.empty()) {
+        comparer.emplace(truth);
+    }
+    const adjust::AdjustResult result =
+        adjust::run_adjustment(std::move(input), config, log, {}, [&](const adjust::TrajectoryEpoch &e) {
+            if (csv) {
+                csv->write(e);
+            }
+            if (comparer) {
+                comparer->add(e);
+            }
+        });
+    if (csv) {
+        csv->close();
     }
     std::optional<TruthComparison> accuracy;
-    if (!o.truth_path.empty()) {
-        accuracy = compare_to_truth(truth, result.trajectory);
+    if (comparer) {
+        accuracy = comparer->result();
     }
 
     if (o.json) {
@@ -115,7 +132,8 @@ int run_adjust(const AdjustOptions &o) {
         }
         std::cout << format_adjust_summary(result, config);
         if (!o.out_path.empty()) {
-            std::cout << "trajectory: " << result.trajectory.size() << " epochs written to " << o.out_path << "\n";
+            std::cout << "trajectory: " << result.summary.trajectory_epochs << " epochs written to " << o.out_path
+                      << "\n";
         }
         if (accuracy) {
             std::cout << format_truth_table(*accuracy);

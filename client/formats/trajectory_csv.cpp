@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <string_view>
 
 namespace geotraj::client {
 
@@ -17,16 +19,38 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-struct FileCloser {
-    void operator()(std::FILE *f) const { std::fclose(f); }
+// Appends numbers as printf would format them ("%.Nf", "%.Ng"; std::to_chars with a precision
+// is specified as printf in the C locale), several times faster than snprintf.
+class RowText {
+public:
+    void fixed(double v, int decimals) { put(v, std::chars_format::fixed, decimals); }
+    void general(double v, int digits) { put(v, std::chars_format::general, digits); }
+    void integer(int64_t v) {
+        const auto r = std::to_chars(end(), buf_ + sizeof buf_, v);
+        n_ = static_cast<std::size_t>(r.ptr - buf_);
+    }
+    void text(std::string_view t) {
+        const std::size_t k = std::min(t.size(), sizeof buf_ - n_);
+        std::copy_n(t.data(), k, end());
+        n_ += k;
+    }
+    void comma() { text(","); }
+    std::string str() const { return std::string(buf_, n_); }
+
+private:
+    char *end() { return buf_ + n_; }
+    void put(double v, std::chars_format f, int precision) {
+        const auto r = std::to_chars(end(), buf_ + sizeof buf_, v, f, precision);
+        if (r.ec == std::errc()) {
+            n_ = static_cast<std::size_t>(r.ptr - buf_);
+        }
+    }
+    char buf_[640];
+    std::size_t n_ = 0;
 };
 
-} // namespace
-
-namespace {
-
 // The row with its position columns given as text.
-std::string csv_row(const adjust::TrajectoryEpoch &epoch, const char *position, const char *tail) {
+std::string csv_row(const adjust::TrajectoryEpoch &epoch, std::string_view position, std::string_view tail) {
     const nav::NavState &x = epoch.state;
     const int64_t week = nav::gps_week_of(x.utime);
     const int64_t sow_us = x.utime - week * nav::kMicrosPerWeek; // exact, no rounding through seconds
@@ -36,58 +60,109 @@ std::string csv_row(const adjust::TrajectoryEpoch &epoch, const char *position, 
         yaw_deg += 360.0;
     }
     const Eigen::Vector3d std_rpy_deg = epoch.std_rpy_rad * kRadToDeg;
-    char buf[640];
-    const int n = std::snprintf(buf, sizeof buf,
-                                "%" PRId64 ",%" PRId64 ",%" PRId64 ".%06" PRId64
-                                ",%s,%.6f,%.6f,%.6f,%.8f,%.8f,%.8f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g%s",
-                                x.utime, week, sow_us / nav::kMicrosPerSecond, sow_us % nav::kMicrosPerSecond, position,
-                                x.vel_n.x(), x.vel_n.y(), x.vel_n.z(), e.roll_rad * kRadToDeg, e.pitch_rad * kRadToDeg,
-                                yaw_deg, epoch.std_pos_ned_m.x(), epoch.std_pos_ned_m.y(), epoch.std_pos_ned_m.z(),
-                                epoch.std_vel_ned_mps.x(), epoch.std_vel_ned_mps.y(), epoch.std_vel_ned_mps.z(),
-                                std_rpy_deg.x(), std_rpy_deg.y(), std_rpy_deg.z(), tail);
-    return std::string(buf, static_cast<std::size_t>(std::clamp(n, 0, static_cast<int>(sizeof buf) - 1)));
+    RowText r;
+    r.integer(x.utime);
+    r.comma();
+    r.integer(week);
+    r.comma();
+    r.integer(sow_us / nav::kMicrosPerSecond);
+    char micros[8];
+    std::snprintf(micros, sizeof micros, ".%06d", static_cast<int>(sow_us % nav::kMicrosPerSecond));
+    r.text(micros);
+    r.comma();
+    r.text(position);
+    for (int i = 0; i < 3; ++i) {
+        r.comma();
+        r.fixed(x.vel_n[i], 6);
+    }
+    for (const double angle : {e.roll_rad * kRadToDeg, e.pitch_rad * kRadToDeg, yaw_deg}) {
+        r.comma();
+        r.fixed(angle, 8);
+    }
+    for (const Eigen::Vector3d *sd : {&epoch.std_pos_ned_m, &epoch.std_vel_ned_mps, &std_rpy_deg}) {
+        for (int i = 0; i < 3; ++i) {
+            r.comma();
+            r.general((*sd)[i], 6);
+        }
+    }
+    r.text(tail);
+    return r.str();
+}
+
+// Latitude and longitude with 10 decimals and a height with 4, comma-separated.
+std::string geodetic_columns(double lat_deg, double lon_deg, double h_m) {
+    RowText r;
+    r.fixed(lat_deg, 10);
+    r.comma();
+    r.fixed(lon_deg, 10);
+    r.comma();
+    r.fixed(h_m, 4);
+    return r.str();
 }
 
 } // namespace
 
 std::string trajectory_csv_row(const adjust::TrajectoryEpoch &epoch) {
     const nav::Geodetic &p = epoch.state.pos;
-    char position[96];
-    std::snprintf(position, sizeof position, "%.10f,%.10f,%.4f", p.lat_rad * kRadToDeg, p.lon_rad * kRadToDeg, p.h_m);
-    return csv_row(epoch, position, "");
+    return csv_row(epoch, geodetic_columns(p.lat_rad * kRadToDeg, p.lon_rad * kRadToDeg, p.h_m), "");
 }
 
 std::string trajectory_map_csv_row(const adjust::TrajectoryEpoch &epoch, const MapPoint &map, bool projected) {
     const nav::Geodetic &p = epoch.state.pos;
-    char position[96];
-    char tail[64] = "";
-    if (projected) {
-        std::snprintf(position, sizeof position, "%.4f,%.4f,%.4f", map.easting_m, map.northing_m, map.height_m);
-        std::snprintf(tail, sizeof tail, ",%.9f,%.10f", map.convergence_rad * kRadToDeg, map.scale_factor);
-    } else {
-        std::snprintf(position, sizeof position, "%.10f,%.10f,%.4f", p.lat_rad * kRadToDeg, p.lon_rad * kRadToDeg,
-                      map.height_m);
+    if (!projected) {
+        return csv_row(epoch, geodetic_columns(p.lat_rad * kRadToDeg, p.lon_rad * kRadToDeg, map.height_m), "");
     }
+    char position[96];
+    char tail[64];
+    std::snprintf(position, sizeof position, "%.4f,%.4f,%.4f", map.easting_m, map.northing_m, map.height_m);
+    std::snprintf(tail, sizeof tail, ",%.9f,%.10f", map.convergence_rad * kRadToDeg, map.scale_factor);
     return csv_row(epoch, position, tail);
 }
 
+TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string &path)
+    : path_(path), part_(path + ".part"), file_(std::fopen(part_.c_str(), "w")) {
+    if (file_ == nullptr ||
+        std::fprintf(file_, "%.*s\n", static_cast<int>(kTrajectoryCsvHeader.size()), kTrajectoryCsvHeader.data()) < 0) {
+        fail();
+    }
+}
+
+TrajectoryCsvWriter::~TrajectoryCsvWriter() {
+    if (file_ != nullptr) { // not closed: an error is on its way already
+        std::fclose(file_);
+        std::remove(part_.c_str());
+    }
+}
+
+void TrajectoryCsvWriter::fail() const {
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+}
+
+void TrajectoryCsvWriter::write(const adjust::TrajectoryEpoch &epoch) {
+    const std::string row = trajectory_csv_row(epoch);
+    if (std::fprintf(file_, "%s\n", row.c_str()) < 0) {
+        fail();
+    }
+}
+
+void TrajectoryCsvWriter::close() {
+    const bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0;
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!ok || !closed || std::rename(part_.c_str(), path_.c_str()) != 0) {
+        const int err = errno;
+        std::remove(part_.c_str());
+        errno = err;
+        fail();
+    }
+}
+
 void write_trajectory_csv(const std::string &path, const std::vector<adjust::TrajectoryEpoch> &trajectory) {
-    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "w"));
-    if (!f) {
-        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-    }
-    bool ok =
-        std::fprintf(f.get(), "%.*s\n", static_cast<int>(kTrajectoryCsvHeader.size()), kTrajectoryCsvHeader.data()) > 0;
+    TrajectoryCsvWriter w(path);
     for (const adjust::TrajectoryEpoch &epoch : trajectory) {
-        const std::string row = trajectory_csv_row(epoch);
-        ok = ok && std::fprintf(f.get(), "%s\n", row.c_str()) > 0;
+        w.write(epoch);
     }
-    if (!ok || std::fflush(f.get()) != 0 || std::ferror(f.get()) != 0) {
-        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-    }
-    if (std::fclose(f.release()) != 0) {
-        throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-    }
+    w.close();
 }
 
 } // namespace geotraj::client

@@ -35,6 +35,26 @@ std::string trajectory_csv_row(const adjust::TrajectoryEpoch &epoch);
 // frame.to_map(epoch.state.pos).
 std::string trajectory_map_csv_row(const adjust::TrajectoryEpoch &epoch, const MapPoint &map, bool projected);
 
+// The CSV written row by row as the epochs come (an engine's sink): into FILE.part, renamed to
+// FILE by close() once everything reached the disk, so that a run that fails half-way leaves
+// no half file and the file it would have replaced as it was (the destructor removes the
+// .part of an unclosed writer). Throws std::runtime_error "cannot write FILE: reason" from the
+// constructor, write and close.
+class TrajectoryCsvWriter {
+public:
+    explicit TrajectoryCsvWriter(const std::string &path);
+    ~TrajectoryCsvWriter();
+    TrajectoryCsvWriter(const TrajectoryCsvWriter &) = delete;
+    TrajectoryCsvWriter &operator=(const TrajectoryCsvWriter &) = delete;
+    void write(const adjust::TrajectoryEpoch &epoch);
+    void close();
+
+private:
+    [[noreturn]] void fail() const;
+    std::string path_, part_;
+    std::FILE *file_ = nullptr;
+};
+
 // Header and rows. Throws std::runtime_error "cannot write FILE: reason".
 void write_trajectory_csv(const std::string &path, const std::vector<adjust::TrajectoryEpoch> &trajectory);
 

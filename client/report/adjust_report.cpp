@@ -120,8 +120,9 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
                              "per-arc values with --json\n",
                              result.arc_biases.size());
     }
-    out += printf_string("processing time: %.3f s (mechanization %.3f s, solve %.3f s, smoother %.3f s)\n",
-                         s.processing_time_s, s.mechanization_time_s, s.solve_time_s, s.smoother_time_s);
+    out +=
+        printf_string("processing time: %.3f s (mechanization %.3f s, solve %.3f s, smoother %.3f s, output %.3f s)\n",
+                      s.processing_time_s, s.mechanization_time_s, s.solve_time_s, s.smoother_time_s, s.output_time_s);
     if (!s.message.empty()) {
         out += "note: " + s.message + "\n";
     }
@@ -212,9 +213,10 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
     j["time_s"] = {{"processing", s.processing_time_s},
                    {"mechanization", s.mechanization_time_s},
                    {"solve", s.solve_time_s},
-                   {"smoother", s.smoother_time_s}};
+                   {"smoother", s.smoother_time_s},
+                   {"output", s.output_time_s}};
     j["message"] = s.message;
-    j["trajectory_epochs"] = result.trajectory.size();
+    j["trajectory_epochs"] = result.summary.trajectory_epochs;
     return j;
 }
 

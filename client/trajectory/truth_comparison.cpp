@@ -26,80 +26,98 @@ nav::NavState interpolate(const nav::NavState &a, const nav::NavState &b, double
     return x;
 }
 
-struct Accumulator {
-    Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
-    Eigen::Vector3d max_abs = Eigen::Vector3d::Zero();
-    void add(const Eigen::Vector3d &e) {
-        sum_sq += e.cwiseAbs2();
-        max_abs = max_abs.cwiseMax(e.cwiseAbs());
-    }
-    Eigen::Vector3d rms(int64_t n) const { return (sum_sq / static_cast<double>(n)).cwiseSqrt(); }
-};
-
 } // namespace
+
+void TruthComparer::compare(const nav::NavState &t, const nav::NavState &x, const adjust::TrajectoryEpoch &s) {
+    const Eigen::Vector3d dp = adjust::position_difference_ned(x.pos, t.pos);
+    const Eigen::Vector3d dv = x.vel_n - t.vel_n;
+    const nav::Euler ex = nav::quat_to_euler(x.q_bn);
+    const nav::Euler et = nav::quat_to_euler(t.q_bn);
+    const Eigen::Vector3d da(nav::wrap_pi(ex.roll_rad - et.roll_rad), nav::wrap_pi(ex.pitch_rad - et.pitch_rad),
+                             nav::wrap_pi(ex.yaw_rad - et.yaw_rad));
+    sums_.pos_sq += dp.cwiseAbs2();
+    sums_.pos_max = sums_.pos_max.cwiseMax(dp.cwiseAbs());
+    sums_.vel_sq += dv.cwiseAbs2();
+    sums_.vel_max = sums_.vel_max.cwiseMax(dv.cwiseAbs());
+    sums_.rpy_sq += (da * kRadToDeg).cwiseAbs2();
+    sums_.rpy_max = sums_.rpy_max.cwiseMax((da * kRadToDeg).cwiseAbs());
+    if (s.std_pos_ned_m.minCoeff() > 0.0 && s.std_vel_ned_mps.minCoeff() > 0.0 && s.std_rpy_rad.minCoeff() > 0.0) {
+        sums_.norm_sq += Eigen::Vector3d(dp.cwiseQuotient(s.std_pos_ned_m).squaredNorm(),
+                                         dv.cwiseQuotient(s.std_vel_ned_mps).squaredNorm(),
+                                         da.cwiseQuotient(s.std_rpy_rad).squaredNorm());
+        ++sums_.norm_n;
+    }
+    if (c_.epochs == 0) {
+        c_.first_utime = t.utime;
+    }
+    c_.last_utime = t.utime;
+    ++c_.epochs;
+}
+
+void TruthComparer::add(const adjust::TrajectoryEpoch &epoch) {
+    const nav::NavState &b = epoch.state;
+    if (!last_) {
+        first_solution_utime_ = b.utime;
+        while (next_ < truth_.size() && truth_[next_].utime < b.utime) {
+            ++next_; // before the solution
+        }
+    } else {
+        // the truth epochs in [a, b): the solution interpolated between a and b (at a itself: a),
+        // with a's std
+        const nav::NavState &a = last_->state;
+        while (next_ < truth_.size() && truth_[next_].utime < b.utime) {
+            const nav::NavState &t = truth_[next_];
+            if (t.utime >= a.utime) {
+                const nav::NavState x =
+                    t.utime > a.utime
+                        ? interpolate(a, b,
+                                      static_cast<double>(t.utime - a.utime) / static_cast<double>(b.utime - a.utime))
+                        : a;
+                compare(t, x, *last_);
+            }
+            ++next_;
+        }
+    }
+    last_ = epoch;
+}
+
+TruthComparison TruthComparer::result() const {
+    if (!last_) {
+        throw std::runtime_error("the solution has no epochs to compare with the truth");
+    }
+    TruthComparer end = *this; // the truth epochs at the last solution epoch: that epoch itself
+    for (std::size_t i = end.next_; i < truth_.size() && truth_[i].utime == last_->state.utime; ++i) {
+        end.compare(truth_[i], last_->state, *last_);
+    }
+    TruthComparison c = end.c_;
+    if (c.epochs == 0) {
+        throw std::runtime_error("no truth epoch lies within the solution (" +
+                                 adjust::format_gps_time(first_solution_utime_) + " to " +
+                                 adjust::format_gps_time(last_->state.utime) + ")");
+    }
+    const double n = static_cast<double>(c.epochs);
+    c.pos_rms_ned_m = (end.sums_.pos_sq / n).cwiseSqrt();
+    c.pos_max_ned_m = end.sums_.pos_max;
+    c.vel_rms_ned_mps = (end.sums_.vel_sq / n).cwiseSqrt();
+    c.vel_max_ned_mps = end.sums_.vel_max;
+    c.rpy_rms_deg = (end.sums_.rpy_sq / n).cwiseSqrt();
+    c.rpy_max_deg = end.sums_.rpy_max;
+    c.pos_rms_3d_m = c.pos_rms_ned_m.norm();
+    if (end.sums_.norm_n > 0) {
+        const double m = static_cast<double>(end.sums_.norm_n);
+        c.normalized_rms_pva = (end.sums_.norm_sq / (3.0 * m)).cwiseSqrt();
+        c.normalized_rms = std::sqrt(end.sums_.norm_sq.sum() / (9.0 * m));
+    }
+    return c;
+}
 
 TruthComparison compare_to_truth(const std::vector<nav::NavState> &truth,
                                  const std::vector<adjust::TrajectoryEpoch> &solution) {
-    if (solution.empty()) {
-        throw std::runtime_error("the solution has no epochs to compare with the truth");
+    TruthComparer c(truth);
+    for (const adjust::TrajectoryEpoch &e : solution) {
+        c.add(e);
     }
-    TruthComparison c;
-    Accumulator pos, vel, rpy;
-    Eigen::Vector3d norm_sq = Eigen::Vector3d::Zero();
-    int64_t norm_n = 0;
-    std::size_t k = 0; // solution[k].utime <= t < solution[k + 1].utime
-    for (const nav::NavState &t : truth) {
-        if (t.utime < solution.front().state.utime || t.utime > solution.back().state.utime) {
-            continue;
-        }
-        while (k + 1 < solution.size() && solution[k + 1].state.utime <= t.utime) {
-            ++k;
-        }
-        const nav::NavState &a = solution[k].state;
-        nav::NavState x = a;
-        if (k + 1 < solution.size() && t.utime > a.utime) {
-            const nav::NavState &b = solution[k + 1].state;
-            x = interpolate(a, b, static_cast<double>(t.utime - a.utime) / static_cast<double>(b.utime - a.utime));
-        }
-        const Eigen::Vector3d dp = adjust::position_difference_ned(x.pos, t.pos);
-        const Eigen::Vector3d dv = x.vel_n - t.vel_n;
-        pos.add(dp);
-        vel.add(dv);
-        const nav::Euler ex = nav::quat_to_euler(x.q_bn);
-        const nav::Euler et = nav::quat_to_euler(t.q_bn);
-        const Eigen::Vector3d da(nav::wrap_pi(ex.roll_rad - et.roll_rad), nav::wrap_pi(ex.pitch_rad - et.pitch_rad),
-                                 nav::wrap_pi(ex.yaw_rad - et.yaw_rad));
-        rpy.add(da * kRadToDeg);
-        const adjust::TrajectoryEpoch &s = solution[k];
-        if (s.std_pos_ned_m.minCoeff() > 0.0 && s.std_vel_ned_mps.minCoeff() > 0.0 && s.std_rpy_rad.minCoeff() > 0.0) {
-            norm_sq += Eigen::Vector3d(dp.cwiseQuotient(s.std_pos_ned_m).squaredNorm(),
-                                       dv.cwiseQuotient(s.std_vel_ned_mps).squaredNorm(),
-                                       da.cwiseQuotient(s.std_rpy_rad).squaredNorm());
-            ++norm_n;
-        }
-        if (c.epochs == 0) {
-            c.first_utime = t.utime;
-        }
-        c.last_utime = t.utime;
-        ++c.epochs;
-    }
-    if (c.epochs == 0) {
-        throw std::runtime_error("no truth epoch lies within the solution (" +
-                                 adjust::format_gps_time(solution.front().state.utime) + " to " +
-                                 adjust::format_gps_time(solution.back().state.utime) + ")");
-    }
-    c.pos_rms_ned_m = pos.rms(c.epochs);
-    c.pos_max_ned_m = pos.max_abs;
-    c.vel_rms_ned_mps = vel.rms(c.epochs);
-    c.vel_max_ned_mps = vel.max_abs;
-    c.rpy_rms_deg = rpy.rms(c.epochs);
-    c.rpy_max_deg = rpy.max_abs;
-    c.pos_rms_3d_m = c.pos_rms_ned_m.norm();
-    if (norm_n > 0) {
-        c.normalized_rms_pva = (norm_sq / (3.0 * static_cast<double>(norm_n))).cwiseSqrt();
-        c.normalized_rms = std::sqrt(norm_sq.sum() / (9.0 * static_cast<double>(norm_n)));
-    }
-    return c;
+    return c.result();
 }
 
 std::string format_truth_table(const TruthComparison &c) {

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,34 @@ struct TruthComparison {
     // attitude (1 when the std are right), and over all nine; 0 without std.
     Eigen::Vector3d normalized_rms_pva = Eigen::Vector3d::Zero();
     double normalized_rms = 0.0;
+};
+
+// The comparison made as the solution streams past, epoch by epoch in time order (an engine's
+// sink): each truth epoch is compared once the solution epochs around it have come.
+class TruthComparer {
+public:
+    explicit TruthComparer(const std::vector<nav::NavState> &truth) : truth_(truth) {}
+    void add(const adjust::TrajectoryEpoch &epoch);
+    // Throws std::runtime_error when no truth epoch lies within the solution.
+    TruthComparison result() const;
+
+private:
+    struct Sums {
+        Eigen::Vector3d pos_sq = Eigen::Vector3d::Zero(), pos_max = Eigen::Vector3d::Zero();
+        Eigen::Vector3d vel_sq = Eigen::Vector3d::Zero(), vel_max = Eigen::Vector3d::Zero();
+        Eigen::Vector3d rpy_sq = Eigen::Vector3d::Zero(), rpy_max = Eigen::Vector3d::Zero();
+        Eigen::Vector3d norm_sq = Eigen::Vector3d::Zero();
+        int64_t norm_n = 0;
+    };
+    // truth epoch t against the solution x there, with the std of solution epoch s
+    void compare(const nav::NavState &t, const nav::NavState &x, const adjust::TrajectoryEpoch &s);
+
+    const std::vector<nav::NavState> &truth_;
+    std::size_t next_ = 0; // the first truth epoch not yet compared or skipped
+    std::optional<adjust::TrajectoryEpoch> last_;
+    int64_t first_solution_utime_ = 0;
+    TruthComparison c_;
+    Sums sums_;
 };
 
 // Throws std::runtime_error when no truth epoch lies within the solution.

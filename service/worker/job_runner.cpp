@@ -94,12 +94,15 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
     outcome.job_id = job.id;
     std::string failure;
     adjust::AdjustResult result;
+    // the trajectory as the rows to store, straight from the engine's output pass
+    std::vector<storage::TrajectoryEpochRow> epochs;
     try {
         const adjust::AdjustConfig settings = job_settings(config_, missions.settings(mission.id), job.settings);
-        const adjust::AdjustInput input = load_mission_input(db_, mission.id);
+        adjust::AdjustInput input = load_mission_input(db_, mission.id);
+        epochs.reserve(adjust::expected_trajectory_epochs(input, settings));
         result = adjust::run_adjustment(
-            input, settings, [&](const std::string &line) { spdlog::debug("job {}: {}", job.id, line); },
-            stop_requested_);
+            std::move(input), settings, [&](const std::string &line) { spdlog::debug("job {}: {}", job.id, line); },
+            stop_requested_, [&](const adjust::TrajectoryEpoch &e) { epochs.push_back(epoch_row(e)); });
     } catch (const adjust::Cancelled &) {
         // Nothing of the job was stored: give it back as it was before the claim.
         storage::Transaction tx(db_);
@@ -118,11 +121,6 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
 
     if (!failure.empty()) {
         return fail(job, mission.id, mission.name, failure, seconds());
-    }
-    std::vector<storage::TrajectoryEpochRow> epochs;
-    epochs.reserve(result.trajectory.size());
-    for (const adjust::TrajectoryEpoch &e : result.trajectory) {
-        epochs.push_back(epoch_row(e));
     }
     const std::vector<storage::SensorErrorRow> errors = sensor_error_rows(result);
     storage::SolutionRow row = summary_row(result, mission.id, job.id);
@@ -143,16 +141,15 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
     spdlog::info("job {}: mission '{}' solved: {} epochs, sigma0 {:.3f}, {} iterations, {:.1f} s", job.id, mission.name,
                  epochs.size(), row.sigma0, row.iterations, row.processing_time_s);
 
-    const auto chunks = trajectory_chunks(mission.name, outcome.solution_id, epochs, per_chunk);
+    const int chunks = chunk_count(epochs.size(), per_chunk);
     if (publisher_.trajectory) {
-        for (const auto &chunk : chunks) {
-            publisher_.trajectory(chunk);
+        for (int i = 0; i < chunks; ++i) { // each chunk made just before it is sent
+            publisher_.trajectory(trajectory_chunk(mission.name, outcome.solution_id, epochs, per_chunk, i));
             std::this_thread::sleep_for(config_.chunk_interval);
         }
     }
     if (publisher_.solution) {
-        publisher_.solution(solution_message(mission.name, outcome.solution_id, row, errors,
-                                             static_cast<int32_t>(chunks.size()), db_.now_utime()));
+        publisher_.solution(solution_message(mission.name, outcome.solution_id, row, errors, chunks, db_.now_utime()));
     }
     return outcome;
 }

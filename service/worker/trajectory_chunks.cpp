@@ -55,21 +55,32 @@ int epochs_per_chunk(const std::string &mission, const std::string &channel, int
     return n;
 }
 
+int chunk_count(std::size_t epochs, int per_chunk) {
+    const auto per = static_cast<std::size_t>(per_chunk);
+    return static_cast<int>((epochs + per - 1) / per);
+}
+
+geotraj::trajectory_t trajectory_chunk(const std::string &mission, int64_t solution_id,
+                                       const std::vector<storage::TrajectoryEpochRow> &epochs, int per_chunk,
+                                       int index) {
+    geotraj::trajectory_t t = empty_chunk(mission, solution_id);
+    t.chunk_index = index;
+    t.chunk_count = chunk_count(epochs.size(), per_chunk);
+    const std::size_t begin = static_cast<std::size_t>(index) * static_cast<std::size_t>(per_chunk);
+    const std::size_t end = std::min(epochs.size(), begin + static_cast<std::size_t>(per_chunk));
+    for (std::size_t j = begin; j < end; ++j) {
+        append(t, epochs[j]);
+    }
+    return t;
+}
+
 std::vector<geotraj::trajectory_t> trajectory_chunks(const std::string &mission, int64_t solution_id,
                                                      const std::vector<storage::TrajectoryEpochRow> &epochs,
                                                      int per_chunk) {
     std::vector<geotraj::trajectory_t> chunks;
-    for (size_t i = 0; i < epochs.size(); i += static_cast<size_t>(per_chunk)) {
-        geotraj::trajectory_t t = empty_chunk(mission, solution_id);
-        t.chunk_index = static_cast<int32_t>(chunks.size());
-        const size_t end = std::min(epochs.size(), i + static_cast<size_t>(per_chunk));
-        for (size_t j = i; j < end; ++j) {
-            append(t, epochs[j]);
-        }
-        chunks.push_back(std::move(t));
-    }
-    for (auto &c : chunks) {
-        c.chunk_count = static_cast<int32_t>(chunks.size());
+    const int n = chunk_count(epochs.size(), per_chunk);
+    for (int i = 0; i < n; ++i) {
+        chunks.push_back(trajectory_chunk(mission, solution_id, epochs, per_chunk, i));
     }
     return chunks;
 }
