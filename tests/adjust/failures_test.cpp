@@ -4,6 +4,7 @@
 // fixes of lesser quality.
 #include "service/adjust/adjust_error.hpp"
 #include "service/adjust/adjustment.hpp"
+#include "service/adjust/unknowns.hpp"
 #include "tests/adjust/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
+#include <vector>
 
 namespace {
 
@@ -351,6 +354,49 @@ TEST_F(ShortFlight, CancelCheckStopsTheRunWithCancelled) {
         EXPECT_STREQ(e.what(), "the adjustment was cancelled");
     }
     EXPECT_LE(asked.load(), arcs + 4) << "kept going after the stop";
+}
+
+// The trajectory to a sink, epoch by epoch, is the one the result would hold, and so is the
+// trajectory of arcs walked one at a time (the smoother walks `threads` arcs at once and joins
+// them in order).
+TEST_F(ShortFlight, TheSinkGetsTheTrajectoryTheResultWouldHoldOnAnyThreadCount) {
+    adjust::AdjustConfig cfg = config();
+    cfg.threads = 3;
+    const adjust::AdjustResult held = adjust::run_adjustment(flight_->input(), cfg);
+    cfg.threads = 1;
+    std::vector<adjust::TrajectoryEpoch> sunk;
+    const adjust::AdjustResult streamed = adjust::run_adjustment(
+        flight_->input(), cfg, {}, {}, [&](const adjust::TrajectoryEpoch &e) { sunk.push_back(e); });
+    EXPECT_TRUE(streamed.trajectory.empty());
+    EXPECT_EQ(streamed.summary.trajectory_epochs, static_cast<int64_t>(sunk.size()));
+    EXPECT_EQ(held.summary.trajectory_epochs, static_cast<int64_t>(held.trajectory.size()));
+    ASSERT_EQ(sunk.size(), held.trajectory.size());
+    ASSERT_GT(held.summary.arcs, 2);
+    double pos = 0.0, sd = 0.0;
+    for (std::size_t i = 0; i < sunk.size(); ++i) {
+        ASSERT_EQ(sunk[i].state.utime, held.trajectory[i].state.utime) << i;
+        pos = std::max(pos, adjust::position_difference_ned(sunk[i].state.pos, held.trajectory[i].state.pos).norm());
+        sd = std::max(sd, (sunk[i].std_pos_ned_m - held.trajectory[i].std_pos_ned_m).norm());
+    }
+    EXPECT_EQ(pos, 0.0);
+    EXPECT_EQ(sd, 0.0);
+    EXPECT_EQ(streamed.summary.continuity.max_position_step_m, held.summary.continuity.max_position_step_m);
+}
+
+// What the sink throws (a full disk) ends the run with that error.
+TEST_F(ShortFlight, WhatTheSinkThrowsEndsTheRun) {
+    int64_t taken = 0;
+    try {
+        (void)adjust::run_adjustment(flight_->input(), config(), {}, {}, [&](const adjust::TrajectoryEpoch &) {
+            if (++taken == 1000) {
+                throw std::runtime_error("cannot write trajectory.csv: No space left on device");
+            }
+        });
+        ADD_FAILURE() << "no error";
+    } catch (const std::runtime_error &e) {
+        EXPECT_STREQ(e.what(), "cannot write trajectory.csv: No space left on device");
+    }
+    EXPECT_EQ(taken, 1000);
 }
 
 } // namespace

@@ -44,3 +44,13 @@ add_executable(smoother_seeds_bench smoother_seeds_bench.cpp)
 target_include_directories(smoother_seeds_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(smoother_seeds_bench PRIVATE geotraj_test_scenario)
 geotraj_target_settings(smoother_seeds_bench)
+
+# 1, 2 and 4 hours at 400 Hz through geotraj adjust and through geotrajd (by hand, in a network
+# namespace): tests/service/in_netns.sh build/tests/bench/long_flight_bench [--hours 1,2,4,8]
+add_executable(long_flight_bench long_flight_bench.cpp)
+target_link_libraries(long_flight_bench PRIVATE geotraj_storage geotraj_lcmtypes geotraj_client_formats Threads::Threads)
+geotraj_target_settings(long_flight_bench)
+target_compile_definitions(long_flight_bench PRIVATE GEOTRAJD_PATH="$<TARGET_FILE:geotrajd>"
+                                                     GEOTRAJ_EXE="$<TARGET_FILE:geotraj>"
+                                                     LCM_LOGPLAYER_PATH="${LCM_LOGPLAYER}")
+add_dependencies(long_flight_bench geotrajd geotraj)

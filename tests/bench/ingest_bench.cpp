@@ -13,6 +13,7 @@
 #include "../service/daemon_process.hpp"
 #include "../service/replay_util.hpp"
 #include "../service/service_test_util.hpp"
+#include "bench_service.hpp"
 
 #include <geotraj/solution_t.hpp>
 
@@ -35,54 +36,6 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 struct Options {
     double seconds = 30.0;
     int max_rate = 200'000;
-};
-
-class Service {
-public:
-    Service(const std::filesystem::path &dir, const std::string &name, bool worker)
-        : db_(dir / (name + ".sqlite")), log_(dir / (name + ".log")) {
-        const std::filesystem::path config = dir / (name + ".yaml");
-        std::ofstream(config) << "lcm_url: \"" + kLcmUrl +
-                                     "\"\n"
-                                     "recorder:\n  heartbeat_s: 0.2\n  auto_close_s: 600\n"
-                                     "worker:\n  enabled: " +
-                                     (worker ? "true" : "false") + "\nlog:\n  level: warning\n";
-        daemon_ = std::make_unique<DaemonProcess>(
-            GEOTRAJD_PATH, std::vector<std::string>{"--config", config.string(), "--db", db_.string()}, log_.string());
-        if (!wait_until([&] { return status_.latest().has_value(); }, 10s)) {
-            throw std::runtime_error("geotrajd sent no heartbeat within 10 s (log " + log_.string() + ")");
-        }
-    }
-    ~Service() { daemon_->stop(SIGTERM); }
-    Service(const Service &) = delete;
-    Service &operator=(const Service &) = delete;
-
-    geotraj::status_t status() { return *status_.latest(); }
-
-    // Waits until the stored IMU count reaches `target` or stops growing for 2 s.
-    geotraj::status_t settle(int64_t target) {
-        int64_t last = -1;
-        auto since = Clock::now();
-        for (;;) {
-            std::this_thread::sleep_for(100ms);
-            const geotraj::status_t s = status();
-            if (s.imu_stored >= target && s.queue_depth == 0) {
-                return s;
-            }
-            if (s.imu_stored != last) {
-                last = s.imu_stored;
-                since = Clock::now();
-            } else if (seconds_since(since) > 2.0) {
-                return s;
-            }
-        }
-    }
-
-private:
-    std::filesystem::path db_;
-    std::filesystem::path log_;
-    StatusListener status_;
-    std::unique_ptr<DaemonProcess> daemon_;
 };
 
 struct StepResult {

@@ -53,6 +53,8 @@ public:
     DaemonProcess(const DaemonProcess &) = delete;
     DaemonProcess &operator=(const DaemonProcess &) = delete;
 
+    pid_t pid() const { return pid_; }
+
     // Sends `sig` and waits for the exit; returns the exit code, or 128 + signal number.
     int stop(int sig) {
         kill(pid_, sig);

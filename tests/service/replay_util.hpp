@@ -79,6 +79,7 @@ struct FlightOptions {
     int lines = 3;
     std::string preset = "navigation";
     std::array<double, 3> lever_arm_m{0.1, -0.2, -1.0}; // body FRD, sent as the mission's setting
+    int imu_rate_hz = 200;
 };
 
 // Writes the flight into `dir` with the geotraj executable; throws when simulate fails.
@@ -92,11 +93,11 @@ inline SimulatedFlight simulate_flight(const std::string &geotraj_exe, const std
     f.lever_arm_m = o.lever_arm_m;
     char lever_arm[96];
     std::snprintf(lever_arm, sizeof lever_arm, "%.6f,%.6f,%.6f", o.lever_arm_m[0], o.lever_arm_m[1], o.lever_arm_m[2]);
-    const std::string cmd = geotraj_exe + " simulate --preset " + o.preset + " --duration " +
-                            std::to_string(o.duration_s) + " --lines " + std::to_string(o.lines) + " --seed " +
-                            std::to_string(o.seed) + " --mission " + o.mission + " --source " + o.source +
-                            " --lever-arm " + lever_arm + " --out " + f.log_path + " --truth " + f.truth_path + " > " +
-                            (dir / (o.mission + ".simulate.txt")).string();
+    const std::string cmd =
+        geotraj_exe + " simulate --preset " + o.preset + " --duration " + std::to_string(o.duration_s) +
+        " --imu-rate " + std::to_string(o.imu_rate_hz) + " --lines " + std::to_string(o.lines) + " --seed " +
+        std::to_string(o.seed) + " --mission " + o.mission + " --source " + o.source + " --lever-arm " + lever_arm +
+        " --out " + f.log_path + " --truth " + f.truth_path + " > " + (dir / (o.mission + ".simulate.txt")).string();
     if (run_command(cmd) != 0) {
         throw std::runtime_error("geotraj simulate failed: " + cmd);
     }

@@ -12,7 +12,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -300,6 +302,19 @@ TEST_F(AdjustCli, FailuresSayWhatAndExit1) {
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_EQ(r.err.rfind("geotraj adjust: ", 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+
+    // the trajectory streams into the CSV as it is made: a run that fails leaves the file it
+    // would have replaced as it was, and no part of its own
+    const std::string earlier = d.write("trajectory.csv", "an earlier trajectory\n");
+    r = run_geotraj(d, "adjust --imu " + short_imu + " --gnss " + late_gnss + " --out " + earlier);
+    EXPECT_EQ(r.exit_code, 1);
+    std::ifstream kept(earlier);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(kept), {}), "an earlier trajectory\n");
+    EXPECT_FALSE(std::filesystem::exists(earlier + ".part"));
+    // and a path it cannot write fails before the adjustment, with the path in the message
+    r = run_geotraj(d, "adjust --imu " + short_imu + " --gnss " + late_gnss + " --out " + d.file("no/such/dir.csv"));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "geotraj adjust: cannot write " + d.file("no/such/dir.csv") + ": No such file or directory\n");
 }
 
 TEST_F(AdjustCli, UsageErrorsExit2AndHelpWorks) {
