@@ -4,6 +4,7 @@
 #include "client/formats/numeric_text.hpp"
 
 #include <cmath>
+#include <optional>
 
 namespace geotraj::client {
 
@@ -25,23 +26,23 @@ void require_positive_std(const Eigen::Vector3d &std, const std::string &path, i
 
 std::vector<nav::DgpsFix> read_gnss_text(const std::string &path, std::optional<int> gps_week,
                                          TextSeriesReport *report) {
-    const std::vector<TextRow> rows = read_numeric_rows(path, {7, 13});
+    const TextRows rows = read_numeric_rows(path, {7, 13});
     FileClock clock(path, gps_week);
     TextSeriesReport r;
     r.rows = rows.size();
     std::vector<nav::DgpsFix> fixes;
     fixes.reserve(rows.size());
-    const TextRow *previous = nullptr;
-    for (const TextRow &row : rows) {
-        const std::vector<double> &v = row.values;
+    std::optional<TextRow> previous;
+    for (const TextRow row : rows) {
+        const std::span<const double> v = row.values;
         const int line_no = row.line_no;
         nav::DgpsFix f;
         f.utime = clock.utime(v[0], line_no);
-        if (previous != nullptr && !follows_in_time(path, row, f.utime, *previous, fixes.back().utime)) {
+        if (previous && !follows_in_time(path, row, f.utime, *previous, fixes.back().utime)) {
             ++r.duplicates_dropped; // a record written twice
             continue;
         }
-        previous = &row;
+        previous = row;
         if (std::abs(v[1]) > 90.0) {
             throw line_error(path, line_no, "latitude " + format_number(v[1]) + " deg is outside [-90, 90]");
         }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 namespace geotraj::client {
@@ -31,7 +32,7 @@ int64_t median_interval_us(const std::vector<PolledRow> &samples) {
 
 // The tick clock of a file whose time column is a logger's millisecond ticks.
 TickClock tick_clock_of(const std::string &path, std::optional<int> gps_week, const ImuTextFormat &format,
-                        const std::vector<TextRow> &rows) {
+                        const TextRows &rows) {
     std::error_code ec;
     if (!std::filesystem::exists(format.tag_path, ec)) {
         throw std::runtime_error(path + ": the tick_ms column is placed in time by an RTKLIB time tag, and " +
@@ -50,7 +51,7 @@ TickClock tick_clock_of(const std::string &path, std::optional<int> gps_week, co
 // The rows as samples in time order: times from the seconds of week or the ticks, records
 // written twice dropped (counted in r), sensor values as gyro x y z, accel x y z.
 std::vector<PolledRow> timed_samples(const std::string &path, std::optional<int> gps_week, const ImuTextFormat &format,
-                                     const std::vector<TextRow> &rows, TextSeriesReport &r) {
+                                     const TextRows &rows, TextSeriesReport &r) {
     const ImuColumns &c = format.columns;
     std::optional<FileClock> sow_clock;
     std::optional<TickClock> tick_clock;
@@ -63,8 +64,8 @@ std::vector<PolledRow> timed_samples(const std::string &path, std::optional<int>
     const double first_tick = rows.front().values[c.time], last_tick = rows.back().values[c.time];
     std::vector<PolledRow> samples;
     samples.reserve(rows.size());
-    const TextRow *previous = nullptr;
-    for (const TextRow &row : rows) {
+    std::optional<TextRow> previous;
+    for (const TextRow row : rows) {
         const double t = row.values[c.time];
         PolledRow s;
         if (tick_clock) {
@@ -77,7 +78,7 @@ std::vector<PolledRow> timed_samples(const std::string &path, std::optional<int>
         } else {
             s.utime = sow_clock->utime(t, row.line_no);
         }
-        if (previous != nullptr && !follows_in_time(path, row, s.utime, *previous, samples.back().utime, c.time)) {
+        if (previous && !follows_in_time(path, row, s.utime, *previous, samples.back().utime, c.time)) {
             ++r.duplicates_dropped; // a record written twice
             continue;
         }
@@ -86,7 +87,7 @@ std::vector<PolledRow> timed_samples(const std::string &path, std::optional<int>
             s.values[3 + k] = row.values[c.accel[k]];
         }
         samples.push_back(s);
-        previous = &row;
+        previous = row;
     }
     r.week_rollovers = sow_clock ? sow_clock->rollovers() : 0;
     return samples;
@@ -155,10 +156,11 @@ std::vector<nav::ImuSample> read_imu_text(const std::string &path, std::optional
                                           const ImuTextFormat &format, TextSeriesReport *report) {
     const ImuColumns &c = format.columns;
     TextSeriesReport r;
-    const std::vector<TextRow> rows = c.tick_ms ? read_captured_rows(path, static_cast<int>(c.count), &r.partial_lines)
-                                                : read_numeric_rows(path, {static_cast<int>(c.count)});
+    TextRows rows = c.tick_ms ? read_captured_rows(path, static_cast<int>(c.count), &r.partial_lines)
+                              : read_numeric_rows(path, {static_cast<int>(c.count)});
     r.rows = rows.size();
     std::vector<PolledRow> samples = timed_samples(path, gps_week, format, rows, r);
+    rows = {}; // a long flight's text rows go before its samples are made
     drop_stale_and_fit(samples, format.time_fit, r);
     if (samples.size() < 2) {
         throw std::runtime_error(path + ": only one IMU row; the sample interval needs at least two");

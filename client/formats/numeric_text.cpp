@@ -1,5 +1,6 @@
 #include "client/formats/numeric_text.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -51,7 +52,8 @@ bool follows_in_time(const std::string &path, const TextRow &row, int64_t utime,
     if (utime > previous_utime) {
         return true;
     }
-    if (utime == previous_utime && row.values == previous.values) {
+    if (utime == previous_utime &&
+        std::equal(row.values.begin(), row.values.end(), previous.values.begin(), previous.values.end())) {
         return false;
     }
     throw line_error(path, row.line_no,
@@ -137,11 +139,45 @@ bool is_blank(const std::string &line) {
 
 } // namespace
 
-std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vector<int> &column_counts) {
+void TextRows::reserve(std::size_t rows, std::size_t columns) {
+    values_.reserve(rows * columns);
+    line_no_.reserve(rows);
+}
+
+void TextRows::add(int line_no, const std::vector<double> &values) {
+    if (line_no_.empty()) {
+        columns_ = values.size();
+    } else if (values.size() != columns_) {
+        throw std::logic_error("TextRows::add: a row of " + std::to_string(values.size()) + " numbers among rows of " +
+                               std::to_string(columns_));
+    }
+    values_.insert(values_.end(), values.begin(), values.end());
+    line_no_.push_back(line_no);
+}
+
+namespace {
+
+// Room for the rows of a file of `file_bytes` whose first data line was `line_bytes` long (with
+// a quarter to spare: the numbers' lengths vary), so that a long file's rows are not copied
+// over and over as they grow.
+void reserve_for_file(TextRows &rows, const std::string &path, std::size_t line_bytes, std::size_t columns) {
+    std::error_code ec;
+    const auto file_bytes = std::filesystem::file_size(path, ec);
+    if (!ec && line_bytes > 0) {
+        rows.reserve(
+            static_cast<std::size_t>(static_cast<double>(file_bytes) / static_cast<double>(line_bytes + 1) * 1.25) + 16,
+            columns);
+    }
+}
+
+} // namespace
+
+TextRows read_numeric_rows(const std::string &path, const std::vector<int> &column_counts) {
     std::ifstream in = open_text(path);
-    std::vector<TextRow> rows;
+    TextRows rows;
     for_each_line(in, path, [&](const std::string &line, int line_no, bool) {
-        TextRow row{line_no, parse_fields(line, path, line_no)};
+        const std::vector<double> values = parse_fields(line, path, line_no);
+        const TextRow row{line_no, values};
         if (row.values.empty()) {
             return;
         }
@@ -156,6 +192,7 @@ std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vecto
                                  "expected " + describe_counts(column_counts) + " numbers, found " +
                                      std::to_string(found));
             }
+            reserve_for_file(rows, path, line.size(), values.size());
         } else if (found != static_cast<int>(rows.front().values.size())) {
             const std::size_t expected = rows.front().values.size();
             throw line_error(path, line_no,
@@ -164,7 +201,7 @@ std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vecto
                                                                  " has " + std::to_string(expected) + ")"
                                                            : std::string()));
         }
-        rows.push_back(std::move(row));
+        rows.add(line_no, values);
     });
     if (rows.empty()) {
         throw std::runtime_error(path + ": no data");
@@ -172,9 +209,9 @@ std::vector<TextRow> read_numeric_rows(const std::string &path, const std::vecto
     return rows;
 }
 
-std::vector<TextRow> read_captured_rows(const std::string &path, int column_count, std::size_t *partial_lines) {
+TextRows read_captured_rows(const std::string &path, int column_count, std::size_t *partial_lines) {
     std::ifstream in = open_text(path);
-    std::vector<TextRow> rows;
+    TextRows rows;
     bool first = true;
     std::size_t partial = 0;
     for_each_line(in, path, [&](const std::string &line, int line_no, bool unterminated) {
@@ -186,13 +223,16 @@ std::vector<TextRow> read_captured_rows(const std::string &path, int column_coun
             ++partial;
             return;
         }
-        TextRow row{line_no, parse_fields(line, path, line_no)};
-        if (static_cast<int>(row.values.size()) != column_count) {
+        const std::vector<double> values = parse_fields(line, path, line_no);
+        if (static_cast<int>(values.size()) != column_count) {
             throw line_error(path, line_no,
                              "expected " + std::to_string(column_count) + " numbers, found " +
-                                 std::to_string(row.values.size()));
+                                 std::to_string(values.size()));
         }
-        rows.push_back(std::move(row));
+        if (rows.empty()) {
+            reserve_for_file(rows, path, line.size(), values.size());
+        }
+        rows.add(line_no, values);
     });
     if (rows.empty()) {
         throw std::runtime_error(path + ": no data (the first line and an unterminated last line of a captured "

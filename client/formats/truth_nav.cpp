@@ -13,12 +13,12 @@ constexpr double kDeg = M_PI / 180.0;
 } // namespace
 
 std::vector<nav::NavState> read_truth_nav(const std::string &path, std::optional<int> gps_week) {
-    const std::vector<TextRow> rows = read_numeric_rows(path, {10, 11});
+    const TextRows rows = read_numeric_rows(path, {10, 11});
     std::vector<nav::NavState> truth;
     truth.reserve(rows.size());
     FileClock clock(path, gps_week);
     for (std::size_t i = 0; i < rows.size(); ++i) {
-        const std::vector<double> &row = rows[i].values;
+        const std::span<const double> row = rows[i].values;
         const int line_no = rows[i].line_no;
         const std::size_t c = row.size() == 11 ? 1 : 0; // column of the time
         std::optional<int> week = c == 0 ? gps_week : std::nullopt;
