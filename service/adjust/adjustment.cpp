@@ -89,6 +89,23 @@ public:
         return lin;
     }
 
+    // v'Pv at est from the nominal copy alone, a twentieth of a pass (the design matrix of the
+    // result is zero; the misclosures, the ties' and the priors' are those linearize gives):
+    // what a Levenberg-Marquardt trial step is judged by before it is linearized in full.
+    double ltpl_at(const Estimate &est) const {
+        const auto t0 = Clock::now();
+        PassContext ctx{input_, config_, layout_, rejected_, frozen_};
+        ctx.nominal_only = true;
+        Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0};
+        parallel_for(0, layout_.arcs, threads_, [&](int k) {
+            check_cancelled();
+            lin.arcs[static_cast<std::size_t>(k)] = linearize_arc(ctx, arcs_[static_cast<std::size_t>(k)], est, k);
+        });
+        pass_time_ += seconds_since(t0);
+        assemble(est, lin);
+        return lin.ltpl;
+    }
+
     // The same linearization with the current rejections (no pass over the IMU data).
     void reassemble(const Estimate &est, Linearized &lin) const {
         const auto t0 = Clock::now();
@@ -388,26 +405,35 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
             return r;
         }
         Estimate trial = adj.corrected(est, sol.dy);
-        Linearized trial_lin = adj.linearize(trial);
+        // Undamped, a step is mostly taken: linearized at once. Damped (after a step that was
+        // not), it is judged by its v'Pv from the nominal copy alone and linearized in full only
+        // when taken (the same v'Pv: the nominal copy is mechanized alike either way).
+        std::optional<Linearized> trial_lin;
+        if (lambda == 0.0) {
+            trial_lin = adj.linearize(trial);
+        }
+        const double trial_ltpl = trial_lin ? trial_lin->ltpl : adj.ltpl_at(trial);
+        auto take = [&] {
+            est = std::move(trial);
+            lin = trial_lin ? std::move(*trial_lin) : adj.linearize(est);
+        };
         ++r.iterations;
         std::ostringstream msg;
-        msg << "iteration " << r.iterations << ": v'Pv " << lin.ltpl << " -> " << trial_lin.ltpl
-            << ", largest correction " << worst << " std";
-        const bool finite = std::isfinite(trial_lin.ltpl);
-        if (finite && std::abs(trial_lin.ltpl - lin.ltpl) <= 1e-8 * lin.ltpl && worst < 1.0) {
+        msg << "iteration " << r.iterations << ": v'Pv " << lin.ltpl << " -> " << trial_ltpl << ", largest correction "
+            << worst << " std";
+        const bool finite = std::isfinite(trial_ltpl);
+        if (finite && std::abs(trial_ltpl - lin.ltpl) <= 1e-8 * lin.ltpl && worst < 1.0) {
             // v'Pv no longer changes beyond rounding: the remaining corrections are the noise of
             // the numerical derivatives, and further steps cannot improve the solution
             adj.log(msg.str() + ": v'Pv stationary, converged");
-            if (trial_lin.ltpl <= lin.ltpl) {
-                est = std::move(trial);
-                lin = std::move(trial_lin);
+            if (trial_ltpl <= lin.ltpl) {
+                take();
             }
             r.converged = true;
             return r;
         }
-        if (finite && trial_lin.ltpl <= lin.ltpl * (1.0 + 1e-9) + 1e-12) {
-            est = std::move(trial);
-            lin = std::move(trial_lin);
+        if (finite && trial_ltpl <= lin.ltpl * (1.0 + 1e-9) + 1e-12) {
+            take();
             lambda = lambda > 1e-7 ? lambda / 10.0 : 0.0;
             adj.log(msg.str() + (lambda > 0.0 ? " (damped)" : ""));
         } else if (worst < kNoiseFloor) {

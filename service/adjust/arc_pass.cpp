@@ -70,17 +70,17 @@ struct Copies {
     std::vector<int> col;
 };
 
-Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const UnknownLayout &layout,
-                   bool states_only) {
+Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const UnknownLayout &layout, bool states_only,
+                   bool nominal_only) {
     Copies c;
-    const int n_err = states_only ? 0 : layout.sensor_errors;
-    const int n = 1 + kArcStates + n_err;
+    const int n_err = states_only || nominal_only ? 0 : layout.sensor_errors;
+    const int n = nominal_only ? 1 : 1 + kArcStates + n_err;
     c.ins.reserve(static_cast<std::size_t>(n));
     c.errors.assign(static_cast<std::size_t>(n), errors);
     c.ins.push_back(nav::ins_start(x0));
     c.step.push_back(0.0);
     c.col.push_back(-1);
-    for (int j = 0; j < kArcStates; ++j) {
+    for (int j = 0; j < kArcStates && !nominal_only; ++j) {
         c.ins.push_back(nav::ins_start(perturb_state(x0, j, arc_state_step(j))));
         c.step.push_back(arc_state_step(j));
         c.col.push_back(j);
@@ -267,7 +267,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
 
     nav::NavState x0 = est.arc_initial[static_cast<std::size_t>(arc_index)];
     x0.utime = arc.start_utime;
-    Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only);
+    Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only, ctx.nominal_only);
 
     std::size_t j = arc.dgps_begin;
     // DGPS at the arc's start (first arc of a stretch only): the initial states themselves.

@@ -76,6 +76,7 @@ struct PassContext {
     const UnknownLayout &layout;
     const std::vector<char> &rejected; // per DGPS fix: excluded as an outlier (rows are still formed)
     bool states_only = false;          // no copies for the shared unknowns (their columns stay zero)
+    bool nominal_only = false;         // the nominal copy alone: the misclosures and v'Pv, no design matrix
 };
 
 // Recomputes the normal-equation contributions from the stored rows, e.g. after outliers
