@@ -66,7 +66,7 @@ std::string csv_row(const adjust::TrajectoryEpoch &epoch, std::string_view posit
     r.integer(week);
     r.comma();
     r.integer(sow_us / nav::kMicrosPerSecond);
-    char micros[8];
+    char micros[16];
     std::snprintf(micros, sizeof micros, ".%06d", static_cast<int>(sow_us % nav::kMicrosPerSecond));
     r.text(micros);
     r.comma();

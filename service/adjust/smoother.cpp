@@ -669,7 +669,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         walk_in_waves(
             current, setup.threads,
             [&](int k) {
-                NodeBuilder b{config, setup.arcs, {}};
+                NodeBuilder b{config, setup.arcs, {}, ErrorMatrix::Identity(), IntervalNoise{}};
                 b.nodes.reserve(arc_node_count_bound(current, static_cast<std::size_t>(k)));
                 return b;
             },
