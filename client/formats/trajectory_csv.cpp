@@ -112,11 +112,17 @@ std::string trajectory_map_csv_row(const adjust::TrajectoryEpoch &epoch, const M
     if (!projected) {
         return csv_row(epoch, geodetic_columns(p.lat_rad * kRadToDeg, p.lon_rad * kRadToDeg, map.height_m), "");
     }
-    char position[96];
-    char tail[64];
-    std::snprintf(position, sizeof position, "%.4f,%.4f,%.4f", map.easting_m, map.northing_m, map.height_m);
-    std::snprintf(tail, sizeof tail, ",%.9f,%.10f", map.convergence_rad * kRadToDeg, map.scale_factor);
-    return csv_row(epoch, position, tail);
+    RowText position, tail;
+    position.fixed(map.easting_m, 4);
+    position.comma();
+    position.fixed(map.northing_m, 4);
+    position.comma();
+    position.fixed(map.height_m, 4);
+    tail.comma();
+    tail.fixed(map.convergence_rad * kRadToDeg, 9);
+    tail.comma();
+    tail.fixed(map.scale_factor, 10);
+    return csv_row(epoch, position.str(), tail.str());
 }
 
 TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string &path)

@@ -35,12 +35,9 @@ void TruthComparer::compare(const nav::NavState &t, const nav::NavState &x, cons
     const nav::Euler et = nav::quat_to_euler(t.q_bn);
     const Eigen::Vector3d da(nav::wrap_pi(ex.roll_rad - et.roll_rad), nav::wrap_pi(ex.pitch_rad - et.pitch_rad),
                              nav::wrap_pi(ex.yaw_rad - et.yaw_rad));
-    sums_.pos_sq += dp.cwiseAbs2();
-    sums_.pos_max = sums_.pos_max.cwiseMax(dp.cwiseAbs());
-    sums_.vel_sq += dv.cwiseAbs2();
-    sums_.vel_max = sums_.vel_max.cwiseMax(dv.cwiseAbs());
-    sums_.rpy_sq += (da * kRadToDeg).cwiseAbs2();
-    sums_.rpy_max = sums_.rpy_max.cwiseMax((da * kRadToDeg).cwiseAbs());
+    sums_.pos.add(dp);
+    sums_.vel.add(dv);
+    sums_.rpy.add(da * kRadToDeg);
     if (s.std_pos_ned_m.minCoeff() > 0.0 && s.std_vel_ned_mps.minCoeff() > 0.0 && s.std_rpy_rad.minCoeff() > 0.0) {
         sums_.norm_sq += Eigen::Vector3d(dp.cwiseQuotient(s.std_pos_ned_m).squaredNorm(),
                                          dv.cwiseQuotient(s.std_vel_ned_mps).squaredNorm(),
@@ -95,13 +92,12 @@ TruthComparison TruthComparer::result() const {
                                  adjust::format_gps_time(first_solution_utime_) + " to " +
                                  adjust::format_gps_time(last_->state.utime) + ")");
     }
-    const double n = static_cast<double>(c.epochs);
-    c.pos_rms_ned_m = (end.sums_.pos_sq / n).cwiseSqrt();
-    c.pos_max_ned_m = end.sums_.pos_max;
-    c.vel_rms_ned_mps = (end.sums_.vel_sq / n).cwiseSqrt();
-    c.vel_max_ned_mps = end.sums_.vel_max;
-    c.rpy_rms_deg = (end.sums_.rpy_sq / n).cwiseSqrt();
-    c.rpy_max_deg = end.sums_.rpy_max;
+    c.pos_rms_ned_m = end.sums_.pos.rms(c.epochs);
+    c.pos_max_ned_m = end.sums_.pos.max_abs;
+    c.vel_rms_ned_mps = end.sums_.vel.rms(c.epochs);
+    c.vel_max_ned_mps = end.sums_.vel.max_abs;
+    c.rpy_rms_deg = end.sums_.rpy.rms(c.epochs);
+    c.rpy_max_deg = end.sums_.rpy.max_abs;
     c.pos_rms_3d_m = c.pos_rms_ned_m.norm();
     if (end.sums_.norm_n > 0) {
         const double m = static_cast<double>(end.sums_.norm_n);

@@ -42,10 +42,18 @@ public:
     TruthComparison result() const;
 
 private:
+    // The sum of squares and the largest magnitude of each component of an error.
+    struct Accumulator {
+        Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
+        Eigen::Vector3d max_abs = Eigen::Vector3d::Zero();
+        void add(const Eigen::Vector3d &e) {
+            sum_sq += e.cwiseAbs2();
+            max_abs = max_abs.cwiseMax(e.cwiseAbs());
+        }
+        Eigen::Vector3d rms(int64_t n) const { return (sum_sq / static_cast<double>(n)).cwiseSqrt(); }
+    };
     struct Sums {
-        Eigen::Vector3d pos_sq = Eigen::Vector3d::Zero(), pos_max = Eigen::Vector3d::Zero();
-        Eigen::Vector3d vel_sq = Eigen::Vector3d::Zero(), vel_max = Eigen::Vector3d::Zero();
-        Eigen::Vector3d rpy_sq = Eigen::Vector3d::Zero(), rpy_max = Eigen::Vector3d::Zero();
+        Accumulator pos, vel, rpy;
         Eigen::Vector3d norm_sq = Eigen::Vector3d::Zero();
         int64_t norm_n = 0;
     };

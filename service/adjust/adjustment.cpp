@@ -45,6 +45,11 @@ nav::NavState rotate_heading(const nav::NavState &x, double angle_rad) {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// The output interval, µs (0: every IMU sample).
+int64_t output_interval_us(const AdjustConfig &config) {
+    return config.output_rate_hz > 0.0 ? std::llround(1e6 / config.output_rate_hz) : 0;
+}
+
 // Everything one iteration knows at the current estimate.
 struct Linearized {
     std::vector<ArcLinearization> arcs;
@@ -74,37 +79,12 @@ public:
     double pass_time() const { return pass_time_; }
     double solve_time() const { return solve_time_; }
 
-    Linearized linearize(const Estimate &est) const {
-        const auto t0 = Clock::now();
-        const PassContext ctx{input_, config_, layout_, rejected_, frozen_};
-        Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0};
-        parallel_for(0, layout_.arcs, threads_, [&](int k) {
-            check_cancelled();
-            lin.arcs[static_cast<std::size_t>(k)] = linearize_arc(ctx, arcs_[static_cast<std::size_t>(k)], est, k);
-        });
-        pass_time_ += seconds_since(t0);
-        const auto t1 = Clock::now();
-        assemble(est, lin);
-        solve_time_ += seconds_since(t1);
-        return lin;
-    }
+    Linearized linearize(const Estimate &est) const { return pass(est, false); }
 
     // v'Pv at est from the nominal copy alone, a twentieth of a pass (the design matrix of the
     // result is zero; the misclosures, the ties' and the priors' are those linearize gives):
     // what a Levenberg-Marquardt trial step is judged by before it is linearized in full.
-    double ltpl_at(const Estimate &est) const {
-        const auto t0 = Clock::now();
-        PassContext ctx{input_, config_, layout_, rejected_, frozen_};
-        ctx.nominal_only = true;
-        Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0};
-        parallel_for(0, layout_.arcs, threads_, [&](int k) {
-            check_cancelled();
-            lin.arcs[static_cast<std::size_t>(k)] = linearize_arc(ctx, arcs_[static_cast<std::size_t>(k)], est, k);
-        });
-        pass_time_ += seconds_since(t0);
-        assemble(est, lin);
-        return lin.ltpl;
-    }
+    double ltpl_at(const Estimate &est) const { return pass(est, true).ltpl; }
 
     // The same linearization with the current rejections (no pass over the IMU data).
     void reassemble(const Estimate &est, Linearized &lin) const {
@@ -154,7 +134,7 @@ public:
         const auto t0 = Clock::now();
         const PassContext ctx{input_, config_, layout_, rejected_, false};
         std::vector<std::vector<TrajectoryEpoch>> parts(arcs_.size());
-        const int64_t interval = config_.output_rate_hz > 0.0 ? std::llround(1e6 / config_.output_rate_hz) : 0;
+        const int64_t interval = output_interval_us(config_);
         parallel_for(0, layout_.arcs, threads_, [&](int k) {
             check_cancelled();
             const auto ku = static_cast<std::size_t>(k);
@@ -231,6 +211,23 @@ public:
     }
 
 private:
+    // One pass over the IMU data, arc by arc on the threads, and the normal system assembled.
+    Linearized pass(const Estimate &est, bool nominal_only) const {
+        const auto t0 = Clock::now();
+        PassContext ctx{input_, config_, layout_, rejected_, frozen_};
+        ctx.nominal_only = nominal_only;
+        Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0};
+        parallel_for(0, layout_.arcs, threads_, [&](int k) {
+            check_cancelled();
+            lin.arcs[static_cast<std::size_t>(k)] = linearize_arc(ctx, arcs_[static_cast<std::size_t>(k)], est, k);
+        });
+        pass_time_ += seconds_since(t0);
+        const auto t1 = Clock::now();
+        assemble(est, lin);
+        solve_time_ += seconds_since(t1);
+        return lin;
+    }
+
     // DGPS contributions of every arc plus the continuity pseudo-observations between arcs:
     // 0 = x_end(k) - x_start(k+1), weighted by the inverse of the IMU process noise over arc k.
     // Across a break of the IMU data the vehicle moved unobserved: no state tie there, and the
@@ -895,9 +892,14 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         // The last stage: the trajectory, the residuals, their tests and sigma0 from the
         // smoother about the adjusted solution (smoother.hpp).
         const auto t_smooth = Clock::now();
-        const int64_t interval = config.output_rate_hz > 0.0 ? std::llround(1e6 / config.output_rate_hz) : 0;
-        const SmootherSetup setup{
-            in, config, arcs, layout, est, interval, [&] { adj.check_cancelled(); }, worker_threads(config.threads)};
+        const SmootherSetup setup{in,
+                                  config,
+                                  arcs,
+                                  layout,
+                                  est,
+                                  output_interval_us(config),
+                                  [&] { adj.check_cancelled(); },
+                                  worker_threads(config.threads)};
         SmootherResult sm = smooth_trajectory(setup);
         pending->smoothed = std::move(sm.smoothed);
         result.residuals = std::move(sm.residuals);
@@ -1013,9 +1015,14 @@ void deliver(Candidate &c, const TrajectorySink &sink) {
         }
     };
     if (config.smoother) {
-        const int64_t interval = config.output_rate_hz > 0.0 ? std::llround(1e6 / config.output_rate_hz) : 0;
-        const SmootherSetup setup{
-            in, config, p.arcs, p.layout, p.smoothed.estimate, interval, {}, worker_threads(config.threads)};
+        const SmootherSetup setup{in,
+                                  config,
+                                  p.arcs,
+                                  p.layout,
+                                  p.smoothed.estimate,
+                                  output_interval_us(config),
+                                  {},
+                                  worker_threads(config.threads)};
         write_smoothed_trajectory(setup, p.smoothed, emit);
     } else {
         for (const TrajectoryEpoch &e : p.trajectory) {
@@ -1116,14 +1123,16 @@ AdjustResult run_adjustment(AdjustInput input, const AdjustConfig &config, const
     // in settings that do not change it; of `input` only the initial state is used after this
     PreparedInput in = prepare_input(std::move(input), config);
     Candidate best = adjust_with_noise_model(input, in, config, log, cancelled);
-    AdjustSummary *bs = &best.result.summary;
-    bs->imu_grade = config.imu_grade ? to_string(*config.imu_grade) : "";
-    if (!(config.imu_grade || !config.smoother || config.noise_model != NoiseModelMode::Estimate || settled(*bs))) {
+    AdjustSummary &bs = best.result.summary; // the same object whichever candidate is moved in
+    bs.imu_grade = config.imu_grade ? to_string(*config.imu_grade) : "";
+    const bool try_poorer_grades =
+        !config.imu_grade && config.smoother && config.noise_model == NoiseModelMode::Estimate && !settled(bs);
+    if (try_poorer_grades) {
         // No grade was named and the settings do not suit the IMU: the presets of poorer grades
         // in turn, until one does; the solution that keeps the most DGPS epochs otherwise.
-        double spent_s = bs->processing_time_s;
-        std::string tried = "the settings as given left " + std::to_string(bs->dgps_rejected) + " of " +
-                            std::to_string(bs->dgps_epochs) + " DGPS epochs rejected";
+        double spent_s = bs.processing_time_s;
+        std::string tried = "the settings as given left " + std::to_string(bs.dgps_rejected) + " of " +
+                            std::to_string(bs.dgps_epochs) + " DGPS epochs rejected";
         for (ImuGrade g : {ImuGrade::Tactical, ImuGrade::Mems, ImuGrade::Consumer}) {
             AdjustConfig c = config;
             apply_imu_grade(c, g);
@@ -1134,19 +1143,18 @@ AdjustResult run_adjustment(AdjustInput input, const AdjustConfig &config, const
             AdjustSummary &rs = r.result.summary;
             rs.imu_grade = to_string(g);
             spent_s += rs.processing_time_s;
-            const bool better = rs.dgps_rejected < bs->dgps_rejected || settled(rs);
+            const bool better = rs.dgps_rejected < bs.dgps_rejected || settled(rs);
             tried += ", the " + to_string(g) + " preset " + std::to_string(rs.dgps_rejected);
             if (better) {
                 best = std::move(r);
-                bs = &best.result.summary;
             }
-            if (settled(*bs)) {
+            if (settled(bs)) {
                 break;
             }
         }
-        bs->processing_time_s = spent_s;
-        bs->message = "no imu_grade set: " + tried + "; the solution is the " +
-                      (bs->imu_grade.empty() ? "settings'" : bs->imu_grade + " preset's") + ". " + bs->message;
+        bs.processing_time_s = spent_s;
+        bs.message = "no imu_grade set: " + tried + "; the solution is the " +
+                     (bs.imu_grade.empty() ? "settings'" : bs.imu_grade + " preset's") + ". " + bs.message;
     }
     deliver(best, sink);
     return std::move(best.result);

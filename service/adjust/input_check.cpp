@@ -163,7 +163,7 @@ PreparedInput prepare_input(AdjustInput &&input, const AdjustConfig &config) {
     bool bridging = false;
     for (std::size_t i = 1; i < input.imu.size() && !bridging; ++i) {
         const auto [gap_s, missing] = interval_before(rescaled(input.imu[i - 1]), rescaled(input.imu[i]));
-        bridging = missing > 0 && gap_s <= config.max_imu_gap_s && input.imu[i].utime > input.imu[i - 1].utime;
+        bridging = missing > 0 && gap_s <= config.max_imu_gap_s; // (times going back fail below either way)
     }
     std::vector<nav::ImuSample> source = std::move(input.imu);
     std::size_t written = 0;

@@ -227,143 +227,137 @@ void add_zero_rate_rows(Observation &o, const RestRates &r, const nav::ImuErrors
 // The walk along the nominal trajectory over arc k: the mechanization of the arc from its
 // adjusted initial values with its sensor errors, reported to the visitor as samples
 // (v.sample), propagation steps (v.step) and nodes (v.node). The start of a stretch also goes
-// to v.start (its initial state, before its node). A join's shift needs the end of arc k - 1
-// (prev_end); without it the shift's navigation part is left zero for the caller to set
+// to v.start (its initial state, before its node). A join's shift has its sensor-error part;
+// the navigation part needs the end of arc k - 1 and is left zero for the caller to set
 // (join_shift). Returns the arc's last nominal state.
-template <typename Visitor>
-nav::NavState walk_arc(const SmootherSetup &s, std::size_t k, Visitor &v, const nav::NavState *prev_end) {
+template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::size_t k, Visitor &v) {
     const auto &imu = s.input.imu;
     const auto &dgps = s.input.dgps;
     const auto &bridges = s.input.bridge_noise;
     const ErrorVector u = state_units();
-    {
-        if (s.check_cancel) {
-            s.check_cancel();
-        }
-        const Arc &arc = s.arcs[k];
-        const int ki = static_cast<int>(k);
-        nav::NavState x0 = s.estimate.arc_initial[k];
-        x0.utime = arc.start_utime;
-        const nav::ImuErrors errors = arc_errors(s.estimate, s.layout, ki);
-        nav::InsState ins = nav::ins_start(x0);
-
-        WalkNode start;
-        start.utime = arc.start_utime;
-        const bool stretch_start = k == 0 || arc.after_break;
-        if (k == 0) {
-            start.kind = NodeKind::Start;
-        } else {
-            // error = nominal - truth: moving the nominal by d moves the error by d
-            start.kind = arc.after_break ? NodeKind::Break : NodeKind::Join;
-            if (!arc.after_break && prev_end != nullptr) {
-                start.shift.head<9>() = state_difference(x0, *prev_end);
-            }
-            start.shift.segment<12>(kSensorErrorStates) =
-                arc_sensor_errors(s.estimate, s.layout, ki) - arc_sensor_errors(s.estimate, s.layout, ki - 1);
-            start.gap_s = static_cast<double>(arc.start_utime - s.arcs[k - 1].end_utime) * 1e-6;
-        }
-        std::size_t j = arc.dgps_begin;
-        Eigen::Vector3d w_ib_b = imu[arc.imu_begin].dtheta_b / imu[arc.imu_begin].dt_s;
-        if (stretch_start) {
-            while (j < arc.dgps_end && dgps[j].utime <= arc.start_utime) {
-                start.obs.push_back(make_observation(s, j, x0, w_ib_b, u));
-                ++j;
-            }
-            v.start(x0);
-        }
-        v.node(start);
-
-        auto bridge = std::upper_bound(bridges.begin(), bridges.end(), arc.imu_begin,
-                                       [](std::size_t i, const BridgeNoise &b) { return i < b.imu_end; });
-        double step_h = 0.0, since_node = 0.0;
-        // the second of rest being gathered, and the last one complete, not yet observed
-        RestRates rest;
-        std::optional<RestRates> rest_done;
-        Eigen::Vector3d f_dt = Eigen::Vector3d::Zero(), dv_b = Eigen::Vector3d::Zero(), dth_b = dv_b;
-        ErrorMatrix Q_bridge = ErrorMatrix::Zero();
-        for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
-            const nav::ImuSample &sample = imu[i];
-            nav::mechanize(ins, sample, errors, s.config.scheme);
-            w_ib_b = sample.dtheta_b / sample.dt_s;
-            const Eigen::Matrix3d C = ins.nav.q_bn.toRotationMatrix();
-            f_dt += C * sample.dvel_b;
-            dv_b += sample.dvel_b;
-            dth_b += sample.dtheta_b;
-            step_h += sample.dt_s;
-            since_node += sample.dt_s;
-            if (bridge != bridges.end() && bridge->imu_end == i + 1) {
-                // the interpolated rates err by the same amount all through the gap
-                const BridgeVariance v = bridge_variance(*bridge);
-                Q_bridge.block<3, 3>(0, 0).diagonal().array() += v.pos_m2;
-                Q_bridge.block<3, 3>(3, 3).diagonal().array() += v.vel_m2ps2;
-                Q_bridge.block<3, 3>(6, 6).diagonal().array() += v.att_rad2;
-                ++bridge;
-            }
-            v.sample(ins.nav);
-
-            WalkNode node;
-            node.utime = sample.utime;
-            while (j < arc.dgps_end && dgps[j].utime <= sample.utime) {
-                node.obs.push_back(
-                    make_observation(s, j, interpolate_state(ins.nav_prev, ins.nav, dgps[j].utime), w_ib_b, u));
-                ++j;
-            }
-            const bool at_node = !node.obs.empty() || i + 1 == arc.imu_end || since_node >= kNodeInterval_s - 1e-9;
-            // Each whole second of rest (counted from the period's start, so the windows do not
-            // depend on where the nodes fall) gives one zero-velocity and zero angular-rate update,
-            // at the next node.
-            if (in_periods(s.input.static_periods, sample.utime)) {
-                rest.add(sample);
-                if (rest.dt_s >= kZuptInterval_s - 1e-9) {
-                    rest_done = rest;
-                    rest = RestRates{};
-                }
-            } else {
-                rest = RestRates{};
-                rest_done.reset();
-            }
-            if (at_node && rest_done && s.config.zupt_std_mps > 0.0) {
-                node.obs.push_back(zero_velocity_observation(ins.nav, s.config.zupt_std_mps, u));
-                if (rest_done->n > 2) {
-                    add_zero_rate_rows(node.obs.back(), *rest_done, errors, s.config.arw_rad_per_sqrt_s, C,
-                                       nav::earth_rate_n(ins.nav.pos.lat_rad), u);
-                }
-                rest_done.reset();
-            }
-            if (at_node || step_h >= kStepLength_s - 1e-9) {
-                NominalStep ns;
-                ns.h_s = step_h;
-                ns.C_bn = C;
-                ns.f_n = f_dt / step_h;
-                ns.f_b = dv_b / step_h;
-                ns.w_ib_b = dth_b / step_h;
-                ns.w_ie_n = nav::earth_rate_n(ins.nav.pos.lat_rad);
-                ns.w_en_n = nav::transport_rate_n(ins.nav.pos.lat_rad, ins.nav.pos.h_m, ins.nav.vel_n);
-                ns.gravity_mps2 = nav::normal_gravity(ins.nav.pos.lat_rad, ins.nav.pos.h_m);
-                const nav::Radii r = nav::radii(ins.nav.pos.lat_rad);
-                ns.radius_m = std::sqrt(r.M_m * r.N_m) + ins.nav.pos.h_m;
-                const ErrorTransition t = error_transition(ns, s.config.dgps_correlation_time_s);
-                Step st;
-                st.end_utime = sample.utime;
-                st.Phi = scaled_transition(t.Phi, u);
-                for (int g = 0; g < kNoiseGroups; ++g) {
-                    st.Q[static_cast<std::size_t>(g)] = scaled_covariance(t.Q[static_cast<std::size_t>(g)], u);
-                }
-                st.Q_fixed = scaled_covariance(Q_bridge, u);
-                v.step(st);
-                step_h = 0.0;
-                f_dt.setZero();
-                dv_b.setZero();
-                dth_b.setZero();
-                Q_bridge.setZero();
-            }
-            if (at_node) {
-                since_node = 0.0;
-                v.node(node);
-            }
-        }
-        return ins.nav;
+    if (s.check_cancel) {
+        s.check_cancel();
     }
+    const Arc &arc = s.arcs[k];
+    const int ki = static_cast<int>(k);
+    nav::NavState x0 = s.estimate.arc_initial[k];
+    x0.utime = arc.start_utime;
+    const nav::ImuErrors errors = arc_errors(s.estimate, s.layout, ki);
+    nav::InsState ins = nav::ins_start(x0);
+
+    WalkNode start;
+    start.utime = arc.start_utime;
+    const bool stretch_start = k == 0 || arc.after_break;
+    if (k == 0) {
+        start.kind = NodeKind::Start;
+    } else {
+        // error = nominal - truth: moving the nominal by d moves the error by d
+        start.kind = arc.after_break ? NodeKind::Break : NodeKind::Join;
+        start.shift.segment<12>(kSensorErrorStates) =
+            arc_sensor_errors(s.estimate, s.layout, ki) - arc_sensor_errors(s.estimate, s.layout, ki - 1);
+        start.gap_s = static_cast<double>(arc.start_utime - s.arcs[k - 1].end_utime) * 1e-6;
+    }
+    std::size_t j = arc.dgps_begin;
+    Eigen::Vector3d w_ib_b = imu[arc.imu_begin].dtheta_b / imu[arc.imu_begin].dt_s;
+    if (stretch_start) {
+        while (j < arc.dgps_end && dgps[j].utime <= arc.start_utime) {
+            start.obs.push_back(make_observation(s, j, x0, w_ib_b, u));
+            ++j;
+        }
+        v.start(x0);
+    }
+    v.node(start);
+
+    auto bridge = std::upper_bound(bridges.begin(), bridges.end(), arc.imu_begin,
+                                   [](std::size_t i, const BridgeNoise &b) { return i < b.imu_end; });
+    double step_h = 0.0, since_node = 0.0;
+    // the second of rest being gathered, and the last one complete, not yet observed
+    RestRates rest;
+    std::optional<RestRates> rest_done;
+    Eigen::Vector3d f_dt = Eigen::Vector3d::Zero(), dv_b = Eigen::Vector3d::Zero(), dth_b = dv_b;
+    ErrorMatrix Q_bridge = ErrorMatrix::Zero();
+    for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
+        const nav::ImuSample &sample = imu[i];
+        nav::mechanize(ins, sample, errors, s.config.scheme);
+        w_ib_b = sample.dtheta_b / sample.dt_s;
+        const Eigen::Matrix3d C = ins.nav.q_bn.toRotationMatrix();
+        f_dt += C * sample.dvel_b;
+        dv_b += sample.dvel_b;
+        dth_b += sample.dtheta_b;
+        step_h += sample.dt_s;
+        since_node += sample.dt_s;
+        if (bridge != bridges.end() && bridge->imu_end == i + 1) {
+            // the interpolated rates err by the same amount all through the gap
+            const BridgeVariance v = bridge_variance(*bridge);
+            Q_bridge.block<3, 3>(0, 0).diagonal().array() += v.pos_m2;
+            Q_bridge.block<3, 3>(3, 3).diagonal().array() += v.vel_m2ps2;
+            Q_bridge.block<3, 3>(6, 6).diagonal().array() += v.att_rad2;
+            ++bridge;
+        }
+        v.sample(ins.nav);
+
+        WalkNode node;
+        node.utime = sample.utime;
+        while (j < arc.dgps_end && dgps[j].utime <= sample.utime) {
+            node.obs.push_back(
+                make_observation(s, j, interpolate_state(ins.nav_prev, ins.nav, dgps[j].utime), w_ib_b, u));
+            ++j;
+        }
+        const bool at_node = !node.obs.empty() || i + 1 == arc.imu_end || since_node >= kNodeInterval_s - 1e-9;
+        // Each whole second of rest (counted from the period's start, so the windows do not
+        // depend on where the nodes fall) gives one zero-velocity and zero angular-rate update,
+        // at the next node.
+        if (in_periods(s.input.static_periods, sample.utime)) {
+            rest.add(sample);
+            if (rest.dt_s >= kZuptInterval_s - 1e-9) {
+                rest_done = rest;
+                rest = RestRates{};
+            }
+        } else {
+            rest = RestRates{};
+            rest_done.reset();
+        }
+        if (at_node && rest_done && s.config.zupt_std_mps > 0.0) {
+            node.obs.push_back(zero_velocity_observation(ins.nav, s.config.zupt_std_mps, u));
+            if (rest_done->n > 2) {
+                add_zero_rate_rows(node.obs.back(), *rest_done, errors, s.config.arw_rad_per_sqrt_s, C,
+                                   nav::earth_rate_n(ins.nav.pos.lat_rad), u);
+            }
+            rest_done.reset();
+        }
+        if (at_node || step_h >= kStepLength_s - 1e-9) {
+            NominalStep ns;
+            ns.h_s = step_h;
+            ns.C_bn = C;
+            ns.f_n = f_dt / step_h;
+            ns.f_b = dv_b / step_h;
+            ns.w_ib_b = dth_b / step_h;
+            ns.w_ie_n = nav::earth_rate_n(ins.nav.pos.lat_rad);
+            ns.w_en_n = nav::transport_rate_n(ins.nav.pos.lat_rad, ins.nav.pos.h_m, ins.nav.vel_n);
+            ns.gravity_mps2 = nav::normal_gravity(ins.nav.pos.lat_rad, ins.nav.pos.h_m);
+            const nav::Radii r = nav::radii(ins.nav.pos.lat_rad);
+            ns.radius_m = std::sqrt(r.M_m * r.N_m) + ins.nav.pos.h_m;
+            const ErrorTransition t = error_transition(ns, s.config.dgps_correlation_time_s);
+            Step st;
+            st.end_utime = sample.utime;
+            st.Phi = scaled_transition(t.Phi, u);
+            for (int g = 0; g < kNoiseGroups; ++g) {
+                st.Q[static_cast<std::size_t>(g)] = scaled_covariance(t.Q[static_cast<std::size_t>(g)], u);
+            }
+            st.Q_fixed = scaled_covariance(Q_bridge, u);
+            v.step(st);
+            step_h = 0.0;
+            f_dt.setZero();
+            dv_b.setZero();
+            dth_b.setZero();
+            Q_bridge.setZero();
+        }
+        if (at_node) {
+            since_node = 0.0;
+            v.node(node);
+        }
+    }
+    return ins.nav;
 }
 
 // The navigation part of the shift at the join into arc k (k > 0, not after a break): from
@@ -393,7 +387,7 @@ void walk_in_waves(const SmootherSetup &s, int threads, Make make, Merge merge) 
         }
         parallel_for(k0, k1, wave, [&](int k) {
             const auto i = static_cast<std::size_t>(k - k0);
-            ends[i] = walk_arc(s, static_cast<std::size_t>(k), visitors[i], nullptr);
+            ends[i] = walk_arc(s, static_cast<std::size_t>(k), visitors[i]);
         });
         for (int k = k0; k < k1; ++k) {
             const auto i = static_cast<std::size_t>(k - k0);
