@@ -17,6 +17,7 @@
 #include "storage/clock.hpp"
 #include "storage/database.hpp"
 #include "storage/job_queue.hpp"
+#include "storage/solution_repo.hpp"
 
 #include <geotraj/channels.hpp>
 #include <geotraj/status_t.hpp>
@@ -97,6 +98,10 @@ void prepare_database(const DaemonConfig &c) {
     const int64_t requeued = geotraj::storage::JobQueue(db).requeue_running();
     if (requeued > 0) {
         spdlog::warn("{} job(s) left running by the previous run queued again", requeued);
+    }
+    const int64_t drafts = geotraj::storage::SolutionRepo(db).discard_drafts();
+    if (drafts > 0) {
+        spdlog::warn("{} solution(s) left half-written by the previous run discarded", drafts);
     }
     spdlog::info("database {} (schema {}): integrity ok", c.database, db.schema_version());
 }

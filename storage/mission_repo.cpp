@@ -19,8 +19,11 @@ constexpr int kMissionColumnCount = 10;
                     " (SELECT max(utime) FROM imu_samples WHERE mission_id = m.id),"                                   \
                     " (SELECT min(utime) FROM dgps_fixes WHERE mission_id = m.id),"                                    \
                     " (SELECT max(utime) FROM dgps_fixes WHERE mission_id = m.id),"                                    \
-                    " (SELECT max(id) FROM solutions WHERE mission_id = m.id),"                                        \
-                    " (SELECT max(id) FROM solutions WHERE mission_id = m.id AND status = 'ok')"
+                    " (SELECT max(id) FROM solutions s WHERE mission_id = m.id AND" NOT_A_DRAFT "),"                   \
+                    " (SELECT max(id) FROM solutions s WHERE mission_id = m.id AND status = 'ok' AND" NOT_A_DRAFT ")"
+
+// a solution still being written (storage::SolutionRepo::begin_draft) is not the mission's latest
+#define NOT_A_DRAFT " NOT EXISTS (SELECT 1 FROM solution_drafts d WHERE d.solution_id = s.id)"
 
 MissionRow decode_mission(const Statement &st) {
     MissionRow m;

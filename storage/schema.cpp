@@ -207,10 +207,23 @@ ALTER TABLE solutions ADD COLUMN dgps_no_position INTEGER CHECK (dgps_no_positio
 ALTER TABLE solutions ADD COLUMN dgps_outside_imu INTEGER CHECK (dgps_outside_imu >= 0);
 )sql";
 
-constexpr std::array<Migration, 3> kMigrations = {{
+// Version 4: solutions being written. The worker stores a long trajectory in batches, each its
+// own short transaction (the recorder writes between them), under a solution row listed here;
+// the last transaction completes the row and removes it from this table. A solution listed
+// here is not one yet: every read leaves it out, and a start of geotrajd deletes those a crash
+// left behind (storage::SolutionRepo's draft calls).
+constexpr std::string_view kSchemaV4 = R"sql(
+CREATE TABLE solution_drafts (
+    solution_id    INTEGER PRIMARY KEY REFERENCES solutions (id) ON DELETE CASCADE,
+    epochs         INTEGER NOT NULL DEFAULT 0 CHECK (epochs >= 0) -- rows of trajectory_epochs so far
+) STRICT;
+)sql";
+
+constexpr std::array<Migration, 4> kMigrations = {{
     {"create the geotraj schema (version 1)", kSchemaV1},
     {"missions count the samples missing by sequence number (version 2)", kSchemaV2},
     {"solutions say what the adjustment found in its input (version 3)", kSchemaV3},
+    {"solutions can be stored in batches (version 4)", kSchemaV4},
 }};
 
 static_assert(kMigrations.size() == kSchemaVersion, "kSchemaVersion must equal the number of migration steps");

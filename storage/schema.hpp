@@ -28,7 +28,7 @@ struct Migration {
 std::span<const Migration> schema_migrations();
 
 // The schema version this build writes and reads: schema_migrations().size().
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // PRAGMA application_id of a geotraj database ("GEOT"), set by step 0.
 inline constexpr int32_t kApplicationId = 0x47454f54;

@@ -1,4 +1,4 @@
-// Solutions: stored whole in one transaction, read back by parts.
+// Solutions: stored whole in one transaction, or in parts as a draft, read back by parts.
 #pragma once
 
 #include "storage/cursor.hpp"
@@ -46,6 +46,21 @@ public:
     int64_t store(const SolutionRow &summary, std::span<const TrajectoryEpochRow> epochs,
                   std::span<const DgpsResidualRow> residuals, std::span<const SensorErrorRow> sensor_errors);
 
+    // A solution stored in parts, for a trajectory too long to hold: begin_draft, then
+    // append_epochs any number of times (in increasing utime; each call its own transaction
+    // unless inside one, so other writers get the file between batches), then finish_draft
+    // with the summary (summary.id and created_utime ignored, trajectory_epochs counted), the
+    // residuals and the sensor errors, in one transaction. discard_draft deletes it if it is
+    // still a draft (false when it is not: finished, or never begun). Until finished a draft
+    // is not a solution: find, list and the missions' latest solution leave it out.
+    // discard_drafts removes every draft (those a crash left) and returns how many.
+    int64_t begin_draft(int64_t mission_id, std::optional<int64_t> job_id);
+    void append_epochs(int64_t draft_id, std::span<const TrajectoryEpochRow> epochs);
+    int64_t finish_draft(int64_t draft_id, const SolutionRow &summary, std::span<const DgpsResidualRow> residuals,
+                         std::span<const SensorErrorRow> sensor_errors); // returns the epochs stored
+    bool discard_draft(int64_t draft_id);
+    int64_t discard_drafts();
+
     std::optional<SolutionRow> find(int64_t solution_id);
     std::vector<SolutionRow> list(int64_t mission_id); // oldest first
 
@@ -61,6 +76,13 @@ public:
     std::vector<SensorErrorRow> sensor_errors(int64_t solution_id); // in the order stored
 
 private:
+    int64_t insert_summary(const SolutionRow &summary);                    // the new id
+    int64_t insert_epochs(int64_t solution_id, const EpochSource &epochs); // the number inserted
+    void insert_details(int64_t solution_id, std::span<const DgpsResidualRow> residuals,
+                        std::span<const SensorErrorRow> sensor_errors);
+    void set_epoch_count(int64_t solution_id, int64_t count);
+    int64_t draft_epochs(int64_t draft_id); // throws Error when it is not a draft
+
     Database &db_;
 };
 

@@ -46,8 +46,9 @@ void check_dgps_fix(const nav::DgpsFix &f) {
     }
 }
 
-// Increments for the samples missing between a and b, interpolating the rates linearly.
-void bridge(const nav::ImuSample &a, const nav::ImuSample &b, int64_t missing, std::vector<nav::ImuSample> &out) {
+// Increments for the `missing` samples between a and b, interpolating the rates linearly,
+// written to out[0 .. missing).
+void bridge(const nav::ImuSample &a, const nav::ImuSample &b, int64_t missing, nav::ImuSample *out) {
     const int64_t step = (b.utime - a.utime) / (missing + 1);
     for (int64_t j = 1; j <= missing; ++j) {
         const double w = static_cast<double>(j) / static_cast<double>(missing + 1);
@@ -56,7 +57,7 @@ void bridge(const nav::ImuSample &a, const nav::ImuSample &b, int64_t missing, s
         s.dt_s = static_cast<double>(step) * 1e-6;
         s.dtheta_b = ((1.0 - w) * a.dtheta_b / a.dt_s + w * b.dtheta_b / b.dt_s) * s.dt_s;
         s.dvel_b = ((1.0 - w) * a.dvel_b / a.dt_s + w * b.dvel_b / b.dt_s) * s.dt_s;
-        out.push_back(s);
+        out[j - 1] = s;
     }
 }
 
@@ -157,54 +158,52 @@ PreparedInput prepare_input(AdjustInput &&input, const AdjustConfig &config) {
         }
         return s;
     };
-    // Without a gap to bridge the samples are prepared where they are (the input's storage
-    // becomes the prepared input's: one copy of a long flight, not two); bridging inserts
-    // samples, so then they are copied.
-    bool bridging = false;
-    for (std::size_t i = 1; i < input.imu.size() && !bridging; ++i) {
-        const auto [gap_s, missing] = interval_before(rescaled(input.imu[i - 1]), rescaled(input.imu[i]));
-        bridging = missing > 0 && gap_s <= config.max_imu_gap_s; // (times going back fail below either way)
-    }
-    std::vector<nav::ImuSample> source = std::move(input.imu);
-    std::size_t written = 0;
-    if (bridging) {
-        out.imu.reserve(source.size());
-    } else {
-        out.imu = std::move(source);
-    }
-    const std::vector<nav::ImuSample> &samples = bridging ? source : out.imu;
-    auto emit = [&](const nav::ImuSample &s) {
-        if (bridging) {
-            out.imu.push_back(s);
-        } else {
-            out.imu[written] = s;
+    // First the gaps: those bridged, those too long (a break), and where each sample goes.
+    const std::size_t n = input.imu.size();
+    std::size_t inserted = 0; // bridged samples before the current one
+    nav::ImuSample p = rescaled(input.imu[0]);
+    for (std::size_t i = 1; i < n; ++i) {
+        const nav::ImuSample s = rescaled(input.imu[i]);
+        if (s.utime <= p.utime) {
+            throw AdjustError("IMU time does not increase at " + format_gps_time(s.utime) + " (previous sample at " +
+                              format_gps_time(p.utime) + ")");
         }
-        ++written;
-    };
-    nav::ImuSample p;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-        const nav::ImuSample s = rescaled(samples[i]);
-        if (i > 0) {
-            if (s.utime <= p.utime) {
-                throw AdjustError("IMU time does not increase at " + format_gps_time(s.utime) +
-                                  " (previous sample at " + format_gps_time(p.utime) + ")");
-            }
-            const auto [gap_s, missing] = interval_before(p, s);
-            if (missing > 0 && gap_s > config.max_imu_gap_s) {
-                out.gaps.push_back({p.utime, missing, gap_s, false});
-                out.breaks.push_back(written);
-            } else if (missing > 0) {
-                bridge(p, s, missing, out.imu);
-                written += static_cast<std::size_t>(missing);
-                out.gaps.push_back({p.utime, missing, gap_s, true});
-                out.bridge_noise.push_back(bridge_noise(p, s, gap_s, out.imu.size()));
-                out.imu_missing += missing;
-            }
+        const auto [gap_s, missing] = interval_before(p, s);
+        if (missing > 0 && gap_s > config.max_imu_gap_s) {
+            out.gaps.push_back({p.utime, missing, gap_s, false});
+            out.breaks.push_back(i + inserted);
+        } else if (missing > 0) {
+            inserted += static_cast<std::size_t>(missing);
+            out.gaps.push_back({p.utime, missing, gap_s, true});
+            out.bridge_noise.push_back(bridge_noise(p, s, gap_s, i + inserted));
+            out.imu_missing += missing;
         }
-        emit(s);
         p = s;
     }
-    source = {};
+    // Then the samples, where they lie (the input's storage becomes the prepared input's: one
+    // copy of a long flight, not two). Bridged samples are inserted from the back, each sample
+    // moving up by the bridged samples before it, so that every sample is read before its place
+    // is written; only a vector without room for them is reallocated.
+    out.imu = std::move(input.imu);
+    out.imu.resize(n + inserted);
+    auto gap = out.gaps.rbegin(); // the gaps in reverse, as the samples are moved
+    for (std::size_t i = n; i-- > 0;) {
+        const nav::ImuSample s = rescaled(out.imu[i]);
+        out.imu[i + inserted] = s;
+        if (i == 0 || inserted == 0) {
+            continue; // before the first bridged gap every sample is already in its place
+        }
+        const nav::ImuSample before = rescaled(out.imu[i - 1]);
+        while (gap != out.gaps.rend() && !gap->bridged) {
+            ++gap; // a break moves nothing
+        }
+        if (gap != out.gaps.rend() && gap->after_utime == before.utime) {
+            const auto missing = static_cast<std::size_t>(gap->missing);
+            inserted -= missing;
+            bridge(before, s, gap->missing, &out.imu[i + inserted]);
+            ++gap;
+        }
+    }
     mount_imu(out.imu, config.imu_mounting); // sensor axes into body FRD
 
     // The IMU data cover [start of the first interval, last sample], less the breaks.

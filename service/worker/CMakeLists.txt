@@ -6,6 +6,7 @@ add_library(geotraj_worker
     solution_message.cpp
     solution_rows.cpp
     trajectory_chunks.cpp
+    trajectory_draft.cpp
     worker.cpp
 )
 target_include_directories(geotraj_worker PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include "service/worker/solution_message.hpp"
 #include "service/worker/solution_rows.hpp"
 #include "service/worker/trajectory_chunks.hpp"
+#include "service/worker/trajectory_draft.hpp"
 #include "storage/database.hpp"
 #include "storage/job_queue.hpp"
 #include "storage/mission_repo.hpp"
@@ -81,7 +82,6 @@ JobOutcome JobRunner::fail(const storage::JobRow &job, int64_t mission_id, const
 JobOutcome JobRunner::run(const storage::JobRow &job) {
     storage::JobQueue jobs(db_);
     storage::MissionRepo missions(db_);
-    storage::SolutionRepo solutions(db_);
     const storage::MissionRow mission = missions.get(job.mission_id);
     // Before anything is stored: a channel name too long for a datagram fails the job, not its publication.
     const int per_chunk = epochs_per_chunk(mission.name, config_.trajectory_channel, config_.max_datagram_bytes);
@@ -94,15 +94,15 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
     outcome.job_id = job.id;
     std::string failure;
     adjust::AdjustResult result;
-    // the trajectory as the rows to store, straight from the engine's output pass
-    std::vector<storage::TrajectoryEpochRow> epochs;
+    // The trajectory stored as the engine's output pass makes it, batch by batch. Declared
+    // before every Transaction below: what is not committed in the end is discarded after it.
+    TrajectoryDraft draft(db_, mission.id, job.id, config_.store_batch_epochs);
     try {
         const adjust::AdjustConfig settings = job_settings(config_, missions.settings(mission.id), job.settings);
-        adjust::AdjustInput input = load_mission_input(db_, mission.id);
-        epochs.reserve(adjust::expected_trajectory_epochs(input, settings));
         result = adjust::run_adjustment(
-            std::move(input), settings, [&](const std::string &line) { spdlog::debug("job {}: {}", job.id, line); },
-            stop_requested_, [&](const adjust::TrajectoryEpoch &e) { epochs.push_back(epoch_row(e)); });
+            load_mission_input(db_, mission.id), settings,
+            [&](const std::string &line) { spdlog::debug("job {}: {}", job.id, line); }, stop_requested_,
+            [&](const adjust::TrajectoryEpoch &e) { draft.add(epoch_row(e)); });
     } catch (const adjust::Cancelled &) {
         // Nothing of the job was stored: give it back as it was before the claim.
         storage::Transaction tx(db_);
@@ -131,27 +131,48 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
     }
     {
         storage::Transaction tx(db_);
-        outcome.solution_id = solutions.store(row, epochs, residual_rows(result), errors);
+        outcome.solution_id = draft.finish(row, residual_rows(result), errors);
         jobs.mark_done(job.id, outcome.solution_id);
         missions.set_state(mission.id, storage::MissionState::Processed);
         tx.commit();
     }
-    row.trajectory_epochs = static_cast<int64_t>(epochs.size());
+    row.trajectory_epochs = draft.epochs();
     outcome.ok = true;
     spdlog::info("job {}: mission '{}' solved: {} epochs, sigma0 {:.3f}, {} iterations, {:.1f} s", job.id, mission.name,
-                 epochs.size(), row.sigma0, row.iterations, row.processing_time_s);
+                 row.trajectory_epochs, row.sigma0, row.iterations, row.processing_time_s);
 
-    const int chunks = chunk_count(epochs.size(), per_chunk);
+    const int chunks = chunk_count(row.trajectory_epochs, per_chunk);
     if (publisher_.trajectory) {
-        for (int i = 0; i < chunks; ++i) { // each chunk made just before it is sent
-            publisher_.trajectory(trajectory_chunk(mission.name, outcome.solution_id, epochs, per_chunk, i));
-            std::this_thread::sleep_for(config_.chunk_interval);
-        }
+        publish_trajectory(mission.name, outcome.solution_id, per_chunk, chunks);
     }
     if (publisher_.solution) {
         publisher_.solution(solution_message(mission.name, outcome.solution_id, row, errors, chunks, db_.now_utime()));
     }
     return outcome;
+}
+
+// Each chunk read back from the stored solution just before it is sent, by its own short query
+// (no read snapshot held across the pauses between chunks).
+void JobRunner::publish_trajectory(const std::string &mission, int64_t solution_id, int per_chunk, int chunks) {
+    storage::SolutionRepo solutions(db_);
+    std::vector<storage::TrajectoryEpochRow> rows;
+    rows.reserve(static_cast<std::size_t>(per_chunk));
+    storage::TimeRange rest = storage::TimeRange::all();
+    for (int i = 0; i < chunks; ++i) {
+        rows.clear();
+        storage::EpochCursor cursor = solutions.epochs_cursor(solution_id, rest);
+        storage::TrajectoryEpochRow e;
+        while (rows.size() < static_cast<std::size_t>(per_chunk) && cursor.next(e)) {
+            rows.push_back(e);
+        }
+        cursor.close();
+        if (rows.empty()) {
+            break; // the solution was deleted meanwhile: nothing left to publish
+        }
+        rest.from_utime = rows.back().utime + 1;
+        publisher_.trajectory(trajectory_chunk(mission, solution_id, rows, i, chunks));
+        std::this_thread::sleep_for(config_.chunk_interval);
+    }
 }
 
 } // namespace geotraj::worker

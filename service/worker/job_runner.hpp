@@ -1,12 +1,14 @@
 // Runs one queued job: claims it, reads the mission's samples, runs the adjustment with the
 // service settings, the mission's settings and the job's overrides (in that order), stores
-// the solution with its trajectory, residuals and sensor errors in one transaction and
-// publishes the trajectory chunks and then the solution_t. A job the engine cannot run
+// the trajectory as the engine produces it, in batches under a draft solution (TrajectoryDraft),
+// then completes the solution with its summary, residuals and sensor errors and marks the job
+// done in one transaction, and publishes the trajectory chunks (read back from the file) and
+// then the solution_t. A job the engine cannot run
 // (adjust::AdjustError, a bad setting) is stored failed with its reason and published as a
 // failed solution_t.
 //
 // A stop request (the service shutting down) cancels the adjustment between two arcs of a
-// pass; the job is then given back to the queue (queued, nothing stored) and runs again on
+// pass; the job is then given back to the queue (queued, nothing kept) and runs again on
 // the next start. An unexpected error after the claim (storage::Error from SQLite, ...) ends
 // the job failed with the reason instead of leaving it running; should even that write fail,
 // the job stays running and the next start queues it again (JobQueue::requeue_running).
@@ -21,6 +23,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 
 namespace geotraj::storage {
 class Database;
@@ -55,6 +58,7 @@ private:
     JobOutcome run(const storage::JobRow &job);
     JobOutcome fail(const storage::JobRow &job, int64_t mission_id, const std::string &mission_name,
                     const std::string &reason, double seconds);
+    void publish_trajectory(const std::string &mission, int64_t solution_id, int per_chunk, int chunks);
 
     storage::Database &db_;
     WorkerConfig config_;

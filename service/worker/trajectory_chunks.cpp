@@ -55,21 +55,16 @@ int epochs_per_chunk(const std::string &mission, const std::string &channel, int
     return n;
 }
 
-int chunk_count(std::size_t epochs, int per_chunk) {
-    const auto per = static_cast<std::size_t>(per_chunk);
-    return static_cast<int>((epochs + per - 1) / per);
-}
+int chunk_count(std::int64_t epochs, int per_chunk) { return static_cast<int>((epochs + per_chunk - 1) / per_chunk); }
 
 geotraj::trajectory_t trajectory_chunk(const std::string &mission, int64_t solution_id,
-                                       const std::vector<storage::TrajectoryEpochRow> &epochs, int per_chunk,
-                                       int index) {
+                                       std::span<const storage::TrajectoryEpochRow> chunk_epochs, int index,
+                                       int count) {
     geotraj::trajectory_t t = empty_chunk(mission, solution_id);
     t.chunk_index = index;
-    t.chunk_count = chunk_count(epochs.size(), per_chunk);
-    const std::size_t begin = static_cast<std::size_t>(index) * static_cast<std::size_t>(per_chunk);
-    const std::size_t end = std::min(epochs.size(), begin + static_cast<std::size_t>(per_chunk));
-    for (std::size_t j = begin; j < end; ++j) {
-        append(t, epochs[j]);
+    t.chunk_count = count;
+    for (const storage::TrajectoryEpochRow &e : chunk_epochs) {
+        append(t, e);
     }
     return t;
 }
@@ -78,9 +73,12 @@ std::vector<geotraj::trajectory_t> trajectory_chunks(const std::string &mission,
                                                      const std::vector<storage::TrajectoryEpochRow> &epochs,
                                                      int per_chunk) {
     std::vector<geotraj::trajectory_t> chunks;
-    const int n = chunk_count(epochs.size(), per_chunk);
+    const int n = chunk_count(static_cast<std::int64_t>(epochs.size()), per_chunk);
+    const std::span<const storage::TrajectoryEpochRow> all(epochs);
     for (int i = 0; i < n; ++i) {
-        chunks.push_back(trajectory_chunk(mission, solution_id, epochs, per_chunk, i));
+        const std::size_t begin = static_cast<std::size_t>(i) * static_cast<std::size_t>(per_chunk);
+        chunks.push_back(trajectory_chunk(
+            mission, solution_id, all.subspan(begin, std::min<std::size_t>(per_chunk, all.size() - begin)), i, n));
     }
     return chunks;
 }

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,11 @@ namespace geotraj::worker {
 // message) stays within max_datagram_bytes; throws std::invalid_argument when not even one fits.
 int epochs_per_chunk(const std::string &mission, const std::string &channel, int max_datagram_bytes);
 
-// The number of chunks of `epochs` epochs, and chunk `index` of them, chunk_count set (degrees
-// for angles, as the message says): a publisher makes each just before it sends it.
-int chunk_count(std::size_t epochs, int epochs_per_chunk);
+// The number of chunks of `epochs` epochs, and chunk `index` of `count` holding chunk_epochs
+// (degrees for angles, as the message says): a publisher makes each just before it sends it.
+int chunk_count(std::int64_t epochs, int epochs_per_chunk);
 geotraj::trajectory_t trajectory_chunk(const std::string &mission, int64_t solution_id,
-                                       const std::vector<storage::TrajectoryEpochRow> &epochs, int epochs_per_chunk,
-                                       int index);
+                                       std::span<const storage::TrajectoryEpochRow> chunk_epochs, int index, int count);
 
 // All the chunks in order.
 std::vector<geotraj::trajectory_t> trajectory_chunks(const std::string &mission, int64_t solution_id,

@@ -4,6 +4,7 @@
 #include <geotraj/channels.hpp>
 
 #include <chrono>
+#include <cstddef>
 #include <map>
 #include <string>
 
@@ -23,6 +24,9 @@ struct WorkerConfig {
     // Pause between two chunks, so that a burst of large datagrams does not overrun the
     // receivers' socket buffers.
     std::chrono::milliseconds chunk_interval{5};
+    // Trajectory epochs stored per transaction while the engine writes them: the worker holds
+    // one batch, and the recorder waits for the file at most as long as one batch takes to insert.
+    std::size_t store_batch_epochs = 4096;
 };
 
 } // namespace geotraj::worker

@@ -4,6 +4,7 @@
 // fixes of lesser quality.
 #include "service/adjust/adjust_error.hpp"
 #include "service/adjust/adjustment.hpp"
+#include "service/adjust/input_check.hpp"
 #include "service/adjust/unknowns.hpp"
 #include "tests/adjust/scenario.hpp"
 
@@ -104,6 +105,59 @@ TEST_F(ShortFlight, ShortImuGapsAreBridgedAndReported) {
     EXPECT_TRUE(r.summary.converged);
     const test::Accuracy a = test::accuracy(r, *flight_, 10);
     EXPECT_LT(a.pos_rms_m, 0.05) << test::describe(a);
+}
+
+// The bridged samples go where the missing ones were, into the input's own storage when it
+// has room for them (a long flight is then held once, not twice), around a gap too long to
+// bridge that moves nothing: every recorded sample as recorded, each bridged one at its time
+// with the rates interpolated between its neighbours.
+TEST_F(ShortFlight, BridgedSamplesAreInsertedWhereTheSamplesLie) {
+    adjust::AdjustInput in = flight_->input();
+    const std::vector<nav::ImuSample> full = in.imu;
+    auto dropped = [](std::size_t i) { return (i >= 1001 && i < 1004) || (i >= 9001 && i < 9011) || i == 12000; };
+    auto in_break = [](std::size_t i) { return i >= 5001 && i < 5301; }; // 3 s, max_imu_gap_s = 1
+    std::vector<nav::ImuSample> holed;
+    holed.reserve(full.size());
+    for (std::size_t i = 0; i < full.size(); ++i) {
+        if (!dropped(i) && !in_break(i)) {
+            holed.push_back(full[i]);
+        }
+    }
+    in.imu = std::move(holed);
+    const nav::ImuSample *storage = in.imu.data();
+    const adjust::PreparedInput p = adjust::prepare_input(std::move(in), config());
+    EXPECT_EQ(p.imu.data(), storage) << "bridged in a copy although the input had room";
+    EXPECT_EQ(p.imu_missing, 14);
+    ASSERT_EQ(p.breaks.size(), 1u);
+    ASSERT_EQ(p.imu.size(), full.size() - 300);
+    EXPECT_EQ(p.imu[p.breaks[0]].utime, full[5301].utime);
+    ASSERT_EQ(p.bridge_noise.size(), 3u);
+    EXPECT_EQ(p.imu[p.bridge_noise[0].imu_end].utime, full[1004].utime);
+    EXPECT_EQ(p.imu[p.bridge_noise[2].imu_end].utime, full[12001].utime);
+    std::size_t k = 0;
+    std::size_t last_recorded = 0; // in full
+    for (std::size_t i = 0; i < full.size(); ++i) {
+        if (in_break(i)) {
+            continue;
+        }
+        const nav::ImuSample &got = p.imu[k++];
+        ASSERT_EQ(got.utime, full[i].utime) << "sample " << i;
+        if (!dropped(i)) {
+            EXPECT_EQ(got.dtheta_b, full[i].dtheta_b) << "sample " << i;
+            EXPECT_EQ(got.dvel_b, full[i].dvel_b) << "sample " << i;
+            last_recorded = i;
+            continue;
+        }
+        std::size_t next = i + 1;
+        while (dropped(next)) {
+            ++next;
+        }
+        const nav::ImuSample &a = full[last_recorded], &b = full[next];
+        const double w = static_cast<double>(i - last_recorded) / static_cast<double>(next - last_recorded);
+        const Eigen::Vector3d rate = (1.0 - w) * a.dtheta_b / a.dt_s + w * b.dtheta_b / b.dt_s;
+        EXPECT_LT((got.dtheta_b - rate * got.dt_s).norm(), 1e-15) << "sample " << i;
+    }
+    EXPECT_EQ(k, p.imu.size());
 }
 
 TEST_F(ShortFlight, ImuGapLongerThanTheLimitStartsANewArc) {

@@ -10,7 +10,7 @@ target_link_libraries(adjust_bench PRIVATE geotraj_adjust geotraj_sim benchmark:
 geotraj_target_settings(adjust_bench)
 
 add_executable(storage_bench storage_bench.cpp)
-target_link_libraries(storage_bench PRIVATE geotraj_storage benchmark::benchmark)
+target_link_libraries(storage_bench PRIVATE geotraj_storage geotraj_lcmtypes benchmark::benchmark)
 geotraj_target_settings(storage_bench)
 
 # geotraj export of an hour at 200 Hz, each format (runs the executable).
@@ -54,3 +54,12 @@ target_compile_definitions(long_flight_bench PRIVATE GEOTRAJD_PATH="$<TARGET_FIL
                                                      GEOTRAJ_EXE="$<TARGET_FILE:geotraj>"
                                                      LCM_LOGPLAYER_PATH="${LCM_LOGPLAYER}")
 add_dependencies(long_flight_bench geotrajd geotraj)
+
+# geotraj adjust against KF-GINS (built outside the repository) on the same KF-GINS text files (by hand):
+#     build/tests/bench/kf_gins_bench --kf-gins /tmp/kfgins/src/bin/KF-GINS [--data ../shared/data]
+add_executable(kf_gins_bench kf_gins_bench.cpp)
+target_link_libraries(kf_gins_bench PRIVATE geotraj_client_formats geotraj_sim)
+geotraj_target_settings(kf_gins_bench)
+target_compile_definitions(kf_gins_bench PRIVATE GEOTRAJ_EXE="$<TARGET_FILE:geotraj>"
+                                                 GEOTRAJ_SHARED_DATA="${GEOTRAJ_SHARED_DATA}")
+add_dependencies(kf_gins_bench geotraj)

@@ -1,8 +1,11 @@
 // Ingest benchmark of geotrajd over loopback multicast (prints figures; no pass/fail):
+//  (0) the ceiling of LCM itself on this machine: the same publisher into a bare subscriber
+//      (one lcm::LCM handling imu_t, decoding and counting, nothing else), stepping the rate
+//      up; the highest rate at which every message sent arrives.
 //  (a) sustained ingest: one publisher sends imu_t at a fixed rate for --seconds (30) into a
 //      running geotrajd, stepping the rate up; a step is lossless when every sample sent is
-//      committed to SQLite. Reports the highest lossless rate (target >= 20,000 messages/s,
-//      100x a 200 Hz IMU).
+//      committed to SQLite. Reports the highest lossless rate against the target: 40,000
+//      messages/s (100x a 400 Hz IMU) or the ceiling of (0), whichever is lower.
 //  (b) the loss at `lcm-logplayer -s 0` (as fast as it can) of a simulated 10-minute 200 Hz
 //      flight (geotraj simulate).
 //  (c) the latency from the flight's CLOSE (the log's last message, replayed at -s 20) to
@@ -14,15 +17,21 @@
 #include "../service/replay_util.hpp"
 #include "../service/service_test_util.hpp"
 #include "bench_service.hpp"
+#include "service/recorder/recorder_config.hpp"
 
 #include <geotraj/solution_t.hpp>
 
+#include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -49,20 +58,17 @@ struct StepResult {
     bool lossless() const { return sent > 0 && stored == sent; }
 };
 
-// One rate step into a fresh geotrajd: OPEN, `rate` imu_t per second for `seconds`, CLOSE.
-StepResult ingest_step(const std::filesystem::path &dir, int rate, double seconds) {
-    Service service(dir, "ingest-" + std::to_string(rate), false);
-    lcm::LCM lcm(kLcmUrl);
-    const std::string source = "BENCH-" + std::to_string(rate);
-    const auto open = mission_msg("ingest-" + std::to_string(rate), source, geotraj::mission_t::OPEN);
-    lcm.publish("GEOTRAJ_MISSION", &open);
-    if (!wait_until([&] { return service.status().num_open == 1; }, 5s)) {
-        throw std::runtime_error("the mission did not open");
-    }
+constexpr int kTargetRate = 40'000;
+constexpr std::array kRates = {5'000,  10'000, 20'000,  30'000,  40'000, 50'000,
+                               60'000, 80'000, 100'000, 150'000, 200'000};
+
+// Publishes `rate` imu_t per second for `seconds` from `source` (sequence 0, 1, ...): every
+// 1 ms tick sends what the rate owes by then (a steady stream, not one burst). Returns the
+// number sent and the rate achieved.
+std::pair<int64_t, double> publish_steady(lcm::LCM &lcm, const std::string &source, int rate, double seconds) {
     const auto total = static_cast<int64_t>(rate * seconds);
     const auto t0 = Clock::now();
     int64_t i = 0;
-    // Every 1 ms tick sends what the rate owes by then (a steady stream, not one burst).
     while (i < total) {
         const double elapsed = seconds_since(t0);
         const auto due = std::min<int64_t>(total, static_cast<int64_t>(elapsed * rate) + 1);
@@ -73,10 +79,85 @@ StepResult ingest_step(const std::filesystem::path &dir, int rate, double second
         }
         std::this_thread::sleep_until(t0 + std::chrono::microseconds(static_cast<int64_t>(elapsed * 1e6) + 1000));
     }
+    return {total, static_cast<double>(total) / seconds_since(t0)};
+}
+
+// One rate step into a bare subscriber with geotrajd's queue capacity: how many arrive.
+StepResult bare_step(int rate, double seconds) {
+    lcm::LCM sub(kLcmUrl);
+    std::atomic<int64_t> received{0};
+    std::atomic<bool> stop{false};
+    struct Counter {
+        std::atomic<int64_t> *n;
+        void on(const lcm::ReceiveBuffer *, const std::string &, const geotraj::imu_t *) { ++*n; }
+    } counter{&received};
+    lcm::Subscription *subscription = sub.subscribe("GEOTRAJ_IMU", &Counter::on, &counter);
+    subscription->setQueueCapacity(geotraj::recorder::RecorderConfig{}.lcm_queue_capacity);
+    std::thread receiver([&] {
+        while (!stop) {
+            sub.handleTimeout(50);
+        }
+    });
+    lcm::LCM lcm(kLcmUrl);
     StepResult r;
-    r.rate_sent = static_cast<double>(total) / seconds_since(t0);
-    r.sent = total;
-    const geotraj::status_t s = service.settle(total);
+    std::tie(r.sent, r.rate_sent) = publish_steady(lcm, "BARE-" + std::to_string(rate), rate, seconds);
+    // Settled when nothing more arrives for half a second.
+    for (int64_t last = -1; received != last;) {
+        last = received;
+        std::this_thread::sleep_for(500ms);
+    }
+    stop = true;
+    receiver.join();
+    r.received = r.stored = received;
+    return r;
+}
+
+// The highest rate of kRates (up to max_rate) at which `step` is lossless; two lossy steps
+// in a row end the search.
+template <class Step> int highest_lossless(int max_rate, Step step) {
+    int best = 0;
+    int lossy_steps = 0;
+    for (int rate : kRates) {
+        if (rate > max_rate) {
+            break;
+        }
+        if (step(rate)) {
+            best = rate;
+            lossy_steps = 0;
+        } else if (++lossy_steps == 2) {
+            break;
+        }
+    }
+    return best;
+}
+
+int lcm_ceiling(const Options &o) {
+    std::printf("(0) the LCM ceiling: the same publisher into a bare subscriber, %.0f s per step:\n", o.seconds);
+    std::printf("    %10s %12s %10s %10s\n", "rate/s", "achieved/s", "sent", "received");
+    const int best = highest_lossless(o.max_rate, [&](int rate) {
+        const StepResult r = bare_step(rate, o.seconds);
+        std::printf("    %10d %12.0f %10lld %10lld  %s\n", rate, r.rate_sent, static_cast<long long>(r.sent),
+                    static_cast<long long>(r.received), r.lossless() ? "lossless" : "LOSS");
+        std::fflush(stdout);
+        return r.lossless();
+    });
+    std::printf("    highest lossless rate of LCM alone: %d messages/s\n\n", best);
+    return best;
+}
+
+// One rate step into a fresh geotrajd: OPEN, `rate` imu_t per second for `seconds`, CLOSE.
+StepResult ingest_step(const std::filesystem::path &dir, int rate, double seconds) {
+    Service service(dir, "ingest-" + std::to_string(rate), false);
+    lcm::LCM lcm(kLcmUrl);
+    const std::string source = "BENCH-" + std::to_string(rate);
+    const auto open = mission_msg("ingest-" + std::to_string(rate), source, geotraj::mission_t::OPEN);
+    lcm.publish("GEOTRAJ_MISSION", &open);
+    if (!wait_until([&] { return service.status().num_open == 1; }, 5s)) {
+        throw std::runtime_error("the mission did not open");
+    }
+    StepResult r;
+    std::tie(r.sent, r.rate_sent) = publish_steady(lcm, source, rate, seconds);
+    const geotraj::status_t s = service.settle(r.sent);
     r.received = s.imu_received;
     r.stored = s.imu_stored;
     r.missing_by_seq = s.missing_by_seq;
@@ -87,16 +168,11 @@ StepResult ingest_step(const std::filesystem::path &dir, int rate, double second
     return r;
 }
 
-void sustained_ingest(const std::filesystem::path &dir, const Options &o) {
+void sustained_ingest(const std::filesystem::path &dir, const Options &o, int ceiling) {
     std::printf("(a) sustained ingest, one publisher, %.0f s per step, into geotrajd -> SQLite:\n", o.seconds);
     std::printf("    %10s %12s %10s %10s %10s %9s %10s %9s\n", "rate/s", "achieved/s", "sent", "received", "stored",
                 "missing", "queue full", "rejected");
-    int best = 0;
-    int lossy_steps = 0;
-    for (int rate : {5'000, 10'000, 20'000, 30'000, 40'000, 60'000, 80'000, 100'000, 150'000, 200'000}) {
-        if (rate > o.max_rate) {
-            break;
-        }
+    const int best = highest_lossless(o.max_rate, [&](int rate) {
         const StepResult r = ingest_step(dir, rate, o.seconds);
         std::printf("    %10d %12.0f %10lld %10lld %10lld %9lld %10lld %9lld  %s\n", rate, r.rate_sent,
                     static_cast<long long>(r.sent), static_cast<long long>(r.received),
@@ -104,13 +180,12 @@ void sustained_ingest(const std::filesystem::path &dir, const Options &o) {
                     static_cast<long long>(r.queue_full), static_cast<long long>(r.rejected),
                     r.lossless() ? "lossless" : "LOSS");
         std::fflush(stdout);
-        if (r.lossless()) {
-            best = rate;
-        } else if (++lossy_steps == 2) {
-            break; // two lossy steps in a row: the limit is found
-        }
-    }
-    std::printf("    highest lossless rate: %d IMU messages/s for %.0f s (target >= 20000)\n\n", best, o.seconds);
+        return r.lossless();
+    });
+    const int target = std::min(kTargetRate, ceiling);
+    std::printf("    highest lossless rate: %d IMU messages/s for %.0f s (target %d: %d or LCM's ceiling %d, "
+                "whichever is lower) %s\n\n",
+                best, o.seconds, target, kTargetRate, ceiling, best >= target ? "met" : "NOT MET");
 }
 
 void replay_as_fast_as_possible(const std::filesystem::path &dir, const SimulatedFlight &flight) {
@@ -167,7 +242,8 @@ int main(int argc, char **argv) {
     }
     try {
         const TempDir dir;
-        sustained_ingest(dir.path(), o);
+        const int ceiling = lcm_ceiling(o);
+        sustained_ingest(dir.path(), o, ceiling);
         const SimulatedFlight flight = simulate_flight(GEOTRAJ_EXE, dir.path(), {"bench-10min", "D-BENCH", 5, 600.0});
         replay_as_fast_as_possible(dir.path(), flight);
         close_to_solution(dir.path(), flight);

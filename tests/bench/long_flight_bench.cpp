@@ -15,13 +15,10 @@
 // --hours 8 runs the 8-hour case (about 7 GB of text files in the temporary folder).
 #include "../service/replay_util.hpp"
 #include "../support/temp_dir.hpp"
+#include "bench_process.hpp"
 #include "bench_service.hpp"
 
 #include <geotraj/solution_t.hpp>
-
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -34,86 +31,15 @@
 namespace {
 
 using namespace geotraj::service_test;
-using Clock = std::chrono::steady_clock;
+using namespace geotraj::bench;
 
 constexpr int kImuRateHz = 400;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct Options {
     std::vector<double> hours{1.0, 2.0, 4.0};
     double speed = 50.0;
     bool daemon = true;
 };
-
-// A child process's figures: its exit code, wall time, CPU time (user + system) and peak RSS.
-struct Measured {
-    int exit_code = -1;
-    double wall_s = 0.0;
-    double cpu_s = 0.0;
-    double peak_rss_mib = 0.0;
-};
-
-// Runs argv with stdout and stderr into `log`, measured by wait4.
-Measured run_measured(const std::vector<std::string> &argv, const std::string &log) {
-    std::fflush(stdout); // the child must not inherit unwritten output
-    const auto t0 = Clock::now();
-    const pid_t pid = fork();
-    if (pid < 0) {
-        throw std::runtime_error("fork failed");
-    }
-    if (pid == 0) {
-        if (std::freopen(log.c_str(), "w", stdout) == nullptr || dup2(fileno(stdout), STDERR_FILENO) < 0) {
-            _exit(126);
-        }
-        std::vector<char *> args;
-        for (const std::string &a : argv) {
-            args.push_back(const_cast<char *>(a.c_str()));
-        }
-        args.push_back(nullptr);
-        execv(args[0], args.data());
-        _exit(127);
-    }
-    int status = 0;
-    rusage ru{};
-    if (wait4(pid, &status, 0, &ru) != pid) {
-        throw std::runtime_error("wait4 failed");
-    }
-    Measured m;
-    m.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    m.wall_s = seconds_since(t0);
-    m.cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
-              1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-    m.peak_rss_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;
-    return m;
-}
-
-// The first line of `path` that starts with `prefix` ("" when none).
-std::string line_starting(const std::string &path, const std::string &prefix) {
-    std::ifstream in(path);
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.rfind(prefix, 0) == 0) {
-            return line;
-        }
-    }
-    return "";
-}
-
-// The peak resident set (VmHWM) of a running process, MiB.
-double peak_rss_mib(pid_t pid) {
-    std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-    std::string key;
-    while (in >> key) {
-        if (key == "VmHWM:") {
-            double kib = 0.0;
-            in >> kib;
-            return kib / 1024.0;
-        }
-        in.ignore(1 << 20, '\n');
-    }
-    return 0.0;
-}
 
 void adjust_case(const std::filesystem::path &dir, double hours) {
     const std::string exe = GEOTRAJ_EXE;
@@ -161,7 +87,7 @@ void daemon_case(const std::filesystem::path &dir, double hours, double speed) {
     const bool solved = wait_until([&] { return solutions.size() == 1; }, std::chrono::hours(2));
     const double latency_s = seconds_since(t_close);
     const geotraj::status_t st = service.status();
-    const double rss = peak_rss_mib(service.pid());
+    const double rss = peak_rss_mib(std::to_string(service.pid()));
     const double db_bytes = static_cast<double>(std::filesystem::file_size(service.db()));
     const double samples = static_cast<double>(flight.counts.imu);
     if (!solved) {

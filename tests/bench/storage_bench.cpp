@@ -3,19 +3,30 @@
 //    >= 200,000 samples/s, 1000x the 200 Hz of one IMU, so the recorder keeps up with
 //    several platforms and a replay faster than real time;
 //  * reading back one hour at 200 Hz (720,000 samples) of one mission, streamed;
-//  * storing and reading a one-hour trajectory (720,000 epochs) as one solution.
+//  * storing and reading a one-hour trajectory (720,000 epochs) as one solution, whole in one
+//    transaction or as the worker does, in batches under a draft (with the longest batch: the
+//    longest the recorder waits for the file);
+//  * the file's bytes per stored IMU sample and per trajectory epoch (SQLite's dbstat), the
+//    figures that scale a mission's storage with its length.
 // Throughputs are printed as samples_per_s / rows_per_s / epochs_per_s.
+#include "service/worker/worker_config.hpp"
 #include "storage/database.hpp"
+#include "storage/error.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/sample_reader.hpp"
 #include "storage/sample_writer.hpp"
 #include "storage/solution_repo.hpp"
+#include "storage/statement.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -70,6 +81,22 @@ TrajectoryEpochRow epoch(int64_t i) {
                               {0.02, 0.02, 0.05},
                               {0.003, 0.003, 0.004},
                               {1e-4, 1e-4, 5e-4}};
+}
+
+// One hour at 200 Hz stored as one solution of the bench's mission; its id.
+int64_t store_hour(BenchDb &b, SolutionRepo &solutions) {
+    SolutionRow summary;
+    summary.mission_id = b.mission();
+    int64_t i = 0;
+    return solutions.store(summary,
+                           [&](TrajectoryEpochRow &e) {
+                               if (i == kHourAt200Hz) {
+                                   return false;
+                               }
+                               e = epoch(i++);
+                               return true;
+                           },
+                           {}, {});
 }
 
 void record(BenchDb &b, int64_t n) {
@@ -143,41 +170,85 @@ BENCHMARK(BM_ImuReadHourIntoVector)->Unit(benchmark::kMillisecond)->UseRealTime(
 void BM_SolutionStoreHour(benchmark::State &state) {
     BenchDb b;
     SolutionRepo solutions(b.db());
-    SolutionRow summary;
-    summary.mission_id = b.mission();
     int64_t epochs = 0;
     for (auto _ : state) {
-        int64_t i = 0;
-        solutions.store(summary,
-                        [&](TrajectoryEpochRow &e) {
-                            if (i == kHourAt200Hz) {
-                                return false;
-                            }
-                            e = epoch(i++);
-                            return true;
-                        },
-                        {}, {});
-        epochs += i;
+        epochs += solutions.find(store_hour(b, solutions))->trajectory_epochs;
     }
     state.counters["epochs_per_s"] = benchmark::Counter(static_cast<double>(epochs), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SolutionStoreHour)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
-void BM_SolutionReadHour(benchmark::State &state) {
+void BM_SolutionStoreHourInBatches(benchmark::State &state) {
     BenchDb b;
     SolutionRepo solutions(b.db());
     SolutionRow summary;
     summary.mission_id = b.mission();
-    int64_t i = 0;
-    const int64_t id = solutions.store(summary,
-                                       [&](TrajectoryEpochRow &e) {
-                                           if (i == kHourAt200Hz) {
-                                               return false;
-                                           }
-                                           e = epoch(i++);
-                                           return true;
-                                       },
-                                       {}, {});
+    const auto batch = static_cast<size_t>(state.range(0));
+    std::vector<TrajectoryEpochRow> rows;
+    rows.reserve(batch);
+    int64_t epochs = 0;
+    double longest_s = 0.0;
+    for (auto _ : state) {
+        const int64_t id = solutions.begin_draft(b.mission(), std::nullopt);
+        auto store = [&] {
+            const auto t0 = std::chrono::steady_clock::now();
+            solutions.append_epochs(id, rows);
+            longest_s =
+                std::max(longest_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            rows.clear();
+        };
+        for (int64_t i = 0; i < kHourAt200Hz; ++i) {
+            rows.push_back(epoch(i));
+            if (rows.size() == batch) {
+                store();
+            }
+        }
+        store();
+        epochs += solutions.finish_draft(id, summary, {}, {});
+    }
+    state.counters["epochs_per_s"] = benchmark::Counter(static_cast<double>(epochs), benchmark::Counter::kIsRate);
+    state.counters["longest_batch_ms"] = 1e3 * longest_s;
+}
+BENCHMARK(BM_SolutionStoreHourInBatches)
+    ->Arg(static_cast<int64_t>(geotraj::worker::WorkerConfig{}.store_batch_epochs))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+// Bytes of the file's pages that hold a table (its B-tree; WITHOUT ROWID tables have no other).
+double table_bytes(Database &db, const std::string &table) {
+    Statement st = db.prepare("SELECT sum(pgsize) FROM dbstat WHERE name = ?1", "read dbstat");
+    st.bind(1, table);
+    if (!st.step() || st.is_null(0)) {
+        throw Error("dbstat has no pages of " + table);
+    }
+    return static_cast<double>(st.int64(0));
+}
+
+void BM_BytesPerRow(benchmark::State &state) {
+    BenchDb b;
+    record(b, kHourAt200Hz);
+    SolutionRepo solutions(b.db());
+    store_hour(b, solutions);
+    b.db().exec("PRAGMA wal_checkpoint(TRUNCATE)", "checkpoint");
+    for (auto _ : state) {
+        try {
+            state.counters["imu_B_per_sample"] = table_bytes(b.db(), "imu_samples") / kHourAt200Hz;
+            state.counters["epoch_B_per_epoch"] = table_bytes(b.db(), "trajectory_epochs") / kHourAt200Hz;
+        } catch (const Error &e) {
+            state.SkipWithError(e.what());
+            break;
+        }
+    }
+    state.counters["file_B_per_sample"] =
+        static_cast<double>(std::filesystem::file_size(b.db().path())) / static_cast<double>(kHourAt200Hz);
+}
+BENCHMARK(BM_BytesPerRow)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_SolutionReadHour(benchmark::State &state) {
+    BenchDb b;
+    SolutionRepo solutions(b.db());
+    const int64_t id = store_hour(b, solutions);
     int64_t epochs = 0;
     for (auto _ : state) {
         double sum = 0.0;

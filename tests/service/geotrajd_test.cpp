@@ -10,6 +10,7 @@
 #include "storage/job_queue.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/sample_reader.hpp"
+#include "storage/solution_repo.hpp"
 
 #include <geotraj/solution_t.hpp>
 #include <geotraj/trajectory_t.hpp>
@@ -196,6 +197,7 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
     std::set<int64_t> committed;
     int64_t mission_id = 0;
     int64_t earlier_job = 0;
+    int64_t half_written = 0;
     {
         storage::Database db(db_path_);
         storage::MissionRepo missions(db);
@@ -212,6 +214,14 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
         storage::JobQueue jobs(db);
         earlier_job = jobs.enqueue(other.id).id;
         ASSERT_TRUE(jobs.claim_next());
+        // ... killed while it was storing its trajectory: a solution half written.
+        storage::SolutionRepo solutions(db);
+        half_written = solutions.begin_draft(other.id, earlier_job);
+        std::vector<storage::TrajectoryEpochRow> some(3);
+        for (size_t k = 0; k < some.size(); ++k) {
+            some[k].utime = kT0 + static_cast<int64_t>(k) * 5000;
+        }
+        solutions.append_epochs(half_written, some);
     }
 
     daemon = start();
@@ -255,6 +265,14 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
     EXPECT_EQ(crash_jobs[0].state, storage::JobState::Failed);
     EXPECT_EQ(crash_jobs[0].error_message, "no DGPS data: the mission has no DGPS fixes");
     EXPECT_EQ(storage::MissionRepo(db).find(mission_id)->state, storage::MissionState::Failed);
+    // The half-written solution is gone with its rows; the job's failed solution is all that is left.
+    storage::SolutionRepo solutions(db);
+    EXPECT_FALSE(solutions.discard_draft(half_written));
+    EXPECT_EQ(solutions.epochs(half_written).size(), 0u);
+    const auto earlier_solutions = solutions.list(earlier->mission_id);
+    ASSERT_EQ(earlier_solutions.size(), 1u);
+    EXPECT_EQ(earlier_solutions[0].status, storage::SolutionStatus::Failed);
+    EXPECT_EQ(earlier_solutions[0].trajectory_epochs, 0);
 }
 
 TEST_F(Geotrajd, ProcessesAReplayedSimulatedFlightAndPublishesEveryChunkAndTheSolution) {

@@ -10,6 +10,7 @@
 #include "storage/job_queue.hpp"
 #include "storage/mission_repo.hpp"
 #include "storage/solution_repo.hpp"
+#include "storage/statement.hpp"
 #include "tests/support/processed_mission.hpp"
 
 #include <gtest/gtest.h>
@@ -22,6 +23,12 @@ namespace geotraj::worker {
 namespace {
 
 using service_test::TempDir;
+
+int64_t rows_in(storage::Database &db, const std::string &table) {
+    storage::Statement st = db.prepare("SELECT count(*) FROM " + table, "count the rows of " + table);
+    st.step();
+    return st.int64(0);
+}
 
 class WorkerJobs : public ::testing::Test {
 protected:
@@ -112,6 +119,52 @@ TEST_F(WorkerJobs, SolvesAClosedMissionStoresItAndPublishesChunksThenTheSolution
                 "%.2f s; published in %zu chunks (largest datagram %d bytes)\n",
                 static_cast<long long>(s.imu_samples), s.dgps_epochs, static_cast<long long>(s.trajectory_epochs),
                 s.sigma0, s.iterations, s.processing_time_s, chunks_.size(), max_bytes);
+}
+
+// The trajectory goes to the file batch by batch while the engine writes it: when the file
+// refuses a batch part-way (here a trigger standing in for a full disk, after several
+// batches were committed), the job fails with SQLite's reason and nothing of the trajectory
+// stays behind, neither rows nor a solution.
+TEST_F(WorkerJobs, AFileThatFailsPartWayThroughTheTrajectoryLeavesNoRowOfIt) {
+    const int64_t mission_id = store_mission("full", true);
+    const auto &imu = flight_->imu.samples;
+    const int64_t refuse_from = imu[imu.size() * 3 / 4].utime;
+    db_.exec("CREATE TEMP TRIGGER disk_full BEFORE INSERT ON trajectory_epochs WHEN NEW.utime >= " +
+                 std::to_string(refuse_from) + " BEGIN SELECT RAISE(ABORT, 'database or disk is full (test)'); END",
+             "create the test trigger");
+    WorkerConfig config;
+    config.engine = {{"arc_length_s", "60"}, {"sensor_errors", "bias"}};
+    config.store_batch_epochs = 1000;
+    JobRunner r(db_, config,
+                Publisher{[this](const geotraj::trajectory_t &t) { chunks_.push_back(t); },
+                          [this](const geotraj::solution_t &s) { solutions_.push_back(s); }});
+    const auto outcome = r.run_next();
+    ASSERT_TRUE(outcome);
+    EXPECT_FALSE(outcome->ok);
+    storage::SolutionRepo solutions(db_);
+    const auto stored = solutions.list(mission_id);
+    ASSERT_EQ(stored.size(), 1u);
+    EXPECT_EQ(stored[0].status, storage::SolutionStatus::Failed);
+    EXPECT_NE(stored[0].message.find("internal error: "), std::string::npos) << stored[0].message;
+    EXPECT_NE(stored[0].message.find("database or disk is full (test)"), std::string::npos) << stored[0].message;
+    EXPECT_EQ(stored[0].trajectory_epochs, 0);
+    EXPECT_EQ(rows_in(db_, "trajectory_epochs"), 0);
+    EXPECT_EQ(rows_in(db_, "solution_drafts"), 0);
+    EXPECT_EQ(storage::JobQueue(db_).find(outcome->job_id)->state, storage::JobState::Failed);
+    EXPECT_EQ(storage::MissionRepo(db_).get(mission_id).state, storage::MissionState::Failed);
+    EXPECT_TRUE(chunks_.empty());
+    ASSERT_EQ(solutions_.size(), 1u);
+    EXPECT_EQ(solutions_[0].status, geotraj::solution_t::STATUS_FAILED);
+
+    // The same file, the trigger gone: the job run again stores the whole trajectory.
+    db_.exec("DROP TRIGGER disk_full", "drop the test trigger");
+    storage::JobQueue(db_).enqueue(mission_id);
+    const auto again = r.run_next();
+    ASSERT_TRUE(again && again->ok);
+    const auto row = solutions.find(again->solution_id);
+    EXPECT_GT(row->trajectory_epochs, 3000) << "several batches";
+    EXPECT_EQ(rows_in(db_, "trajectory_epochs"), row->trajectory_epochs);
+    EXPECT_EQ(static_cast<int64_t>(solutions.epochs(again->solution_id).size()), row->trajectory_epochs);
 }
 
 TEST_F(WorkerJobs, AMissionWithoutDgpsFailsWithItsReasonStoredAndPublished) {

@@ -174,7 +174,7 @@ TEST_F(StorageTest, VersionTwoSolutionsHaveNoInputFigures) {
                            "dgps_epochs, dgps_rejected, trajectory_epochs, iterations, converged) "
                            "VALUES (1, 'ok', 3, 1000, 0, 10, 0, 0, 4, 1);");
     Database db(db_path_);
-    EXPECT_EQ(db.schema_version(), 3);
+    EXPECT_EQ(db.schema_version(), kSchemaVersion);
     SolutionRepo solutions(db);
     const auto old = solutions.list(1);
     ASSERT_EQ(old.size(), 1u);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 
 namespace geotraj::storage {
 namespace {
@@ -177,6 +178,63 @@ TEST_F(SolutionsTest, AnSqliteErrorHalfwayLeavesNoPartialSolution) {
     orphan.mission_id = mission_ + 50;
     EXPECT_THROW(solutions_.store(orphan, std::vector{epoch(0)}, {}, {}), Error);
     EXPECT_EQ(raw_int(db_path_, "SELECT count(*) FROM trajectory_epochs"), 0);
+}
+
+// A solution stored in batches (the worker's long trajectories): invisible until finished,
+// then the same as one stored whole; a draft that is discarded, or left by a crash and
+// discarded at the next start, leaves no row behind.
+TEST_F(SolutionsTest, ADraftIsNoSolutionUntilFinishedAndLeavesNothingWhenDiscarded) {
+    const int64_t earlier = solutions_.store(summary(), std::vector{epoch(0)}, {}, {});
+    const int64_t draft = solutions_.begin_draft(mission_, job_);
+    std::vector<TrajectoryEpochRow> epochs;
+    for (int64_t i = 0; i < 2500; ++i) {
+        epochs.push_back(epoch(i));
+    }
+    const std::span<const TrajectoryEpochRow> all(epochs);
+    solutions_.append_epochs(draft, all.first(1000));
+    solutions_.append_epochs(draft, all.subspan(1000, 1000));
+    // Between two batches another connection sees the earlier solution only.
+    {
+        Database reader(db_path_, OpenMode::ReadOnly);
+        EXPECT_FALSE(SolutionRepo(reader).find(draft));
+        ASSERT_EQ(SolutionRepo(reader).list(mission_).size(), 1u);
+        const auto m = MissionRepo(reader).summary(mission_);
+        EXPECT_EQ(m->latest_solution_id, earlier);
+        EXPECT_EQ(m->latest_ok_solution_id, earlier);
+    }
+    solutions_.append_epochs(draft, all.subspan(2000));
+    // Two epochs at one time are refused like in store(), and the batch leaves nothing.
+    EXPECT_THROW(solutions_.append_epochs(draft, std::vector{epoch(3000), epoch(3000)}), Error);
+    const auto res = residuals(10);
+    const std::vector<SensorErrorRow> errors = {{"gyro_bias_z", 2.4e-6, 1e-7, "rad/s"}};
+    EXPECT_EQ(solutions_.finish_draft(draft, summary(), res, errors), 2500);
+
+    SolutionRow expected = summary();
+    expected.id = draft;
+    expected.created_utime = now_;
+    expected.trajectory_epochs = 2500;
+    EXPECT_EQ(solutions_.find(draft), expected);
+    EXPECT_EQ(solutions_.epochs(draft), epochs);
+    EXPECT_EQ(solutions_.residuals(draft), res);
+    EXPECT_EQ(solutions_.sensor_errors(draft), errors);
+    EXPECT_EQ(MissionRepo(db_).summary(mission_)->latest_solution_id, draft);
+    EXPECT_FALSE(solutions_.discard_draft(draft)) << "a finished solution is no draft";
+    EXPECT_THROW(solutions_.append_epochs(draft, std::vector{epoch(4000)}), Error);
+    EXPECT_EQ(solutions_.find(draft)->trajectory_epochs, 2500);
+
+    // Discarded, one at a time or all that a crash left.
+    const int64_t dropped = solutions_.begin_draft(mission_, job_);
+    solutions_.append_epochs(dropped, all.first(700));
+    EXPECT_TRUE(solutions_.discard_draft(dropped));
+    for (int k = 0; k < 2; ++k) {
+        solutions_.append_epochs(solutions_.begin_draft(mission_, std::nullopt), all.first(300));
+    }
+    EXPECT_EQ(solutions_.discard_drafts(), 2);
+    EXPECT_EQ(solutions_.discard_drafts(), 0);
+    EXPECT_EQ(raw_int(db_path_, "SELECT count(*) FROM solutions"), 2);
+    EXPECT_EQ(raw_int(db_path_, "SELECT count(*) FROM solution_drafts"), 0);
+    EXPECT_EQ(raw_int(db_path_, "SELECT count(*) FROM trajectory_epochs"), 2501);
+    EXPECT_TRUE(db_.quick_check().ok);
 }
 
 TEST_F(SolutionsTest, TimeRangeQueriesReturnExactlyTheEpochsInRange) {
