@@ -4,6 +4,7 @@
 #include "storage/error.hpp"
 #include "storage/transaction.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -146,6 +147,8 @@ void bind_summary(Statement &st, const SolutionRow &summary, int64_t created_uti
 
 // Solutions still being written (solution_drafts) are not solutions yet: every read leaves them out.
 #define NOT_A_DRAFT " NOT EXISTS (SELECT 1 FROM solution_drafts d WHERE d.solution_id = solutions.id)"
+// ... nor are their epochs (of solution ?1) there to read
+#define AND_NO_DRAFT_HOLDS_THEM " AND NOT EXISTS (SELECT 1 FROM solution_drafts d WHERE d.solution_id = ?1)"
 
 } // namespace
 
@@ -307,12 +310,18 @@ int64_t SolutionRepo::finish_draft(int64_t draft_id, const SolutionRow &summary,
     {
         Statement &st = db_.cached("UPDATE solutions SET (" SUMMARY_NAMES ") = (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9,"
                                    " ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25,"
-                                   " ?26, ?27, ?28, ?29, ?30, ?31, ?32) WHERE id = ?33",
+                                   " ?26, ?27, ?28, ?29, ?30, ?31, ?32)"
+                                   " WHERE id = ?33 AND mission_id = ?1 AND job_id IS ?2",
                                    "complete solution draft");
         StatementReset reset(st);
         bind_summary(st, summary, db_.now_utime());
         st.bind(33, draft_id);
         st.run();
+        if (db_.changes() != 1) {
+            throw Error("solution " + std::to_string(draft_id) + " (" + db_.path() +
+                        ") was begun for another mission or job than its summary's (mission " +
+                        std::to_string(summary.mission_id) + ")");
+        }
     }
     insert_details(draft_id, residuals, sensor_errors);
     set_epoch_count(draft_id, epoch_count);
@@ -326,7 +335,25 @@ int64_t SolutionRepo::finish_draft(int64_t draft_id, const SolutionRow &summary,
     return epoch_count;
 }
 
-bool SolutionRepo::discard_draft(int64_t draft_id) {
+bool SolutionRepo::discard_draft(int64_t draft_id, std::size_t batch_epochs) {
+    // The epochs first, a batch a transaction (like they were stored), then the row.
+    for (;;) {
+        Transaction tx(db_);
+        Statement &st =
+            db_.cached("DELETE FROM trajectory_epochs WHERE solution_id = ?1 AND utime IN"
+                       " (SELECT utime FROM trajectory_epochs WHERE solution_id = ?1 ORDER BY utime LIMIT ?2)"
+                       " AND EXISTS (SELECT 1 FROM solution_drafts WHERE solution_id = ?1)",
+                       "discard the epochs of a solution draft");
+        StatementReset reset(st);
+        st.bind(1, draft_id);
+        st.bind(2, static_cast<int64_t>(std::max<std::size_t>(batch_epochs, 1)));
+        st.run();
+        const bool more = db_.changes() > 0;
+        tx.commit();
+        if (!more) {
+            break;
+        }
+    }
     Transaction tx(db_);
     Statement &st =
         db_.cached("DELETE FROM solutions WHERE id = ?1 AND id IN (SELECT solution_id FROM solution_drafts)",
@@ -380,9 +407,10 @@ std::vector<SolutionRow> SolutionRepo::list(int64_t mission_id) {
 }
 
 EpochCursor SolutionRepo::epochs_cursor(int64_t solution_id, TimeRange range) {
-    Statement st = db_.prepare("SELECT " EPOCH_COLUMNS " FROM trajectory_epochs"
-                               " WHERE solution_id = ?1 AND utime >= ?2 AND utime < ?3 ORDER BY utime",
-                               "read trajectory epochs");
+    Statement st =
+        db_.prepare("SELECT " EPOCH_COLUMNS " FROM trajectory_epochs"
+                    " WHERE solution_id = ?1 AND utime >= ?2 AND utime < ?3" AND_NO_DRAFT_HOLDS_THEM " ORDER BY utime",
+                    "read trajectory epochs");
     st.bind(1, solution_id);
     st.bind(2, range.from_utime);
     st.bind(3, range.to_utime);
@@ -406,7 +434,7 @@ std::vector<TrajectoryEpochRow> SolutionRepo::epochs(int64_t solution_id, TimeRa
 
 std::optional<EpochSpan> SolutionRepo::epoch_span(int64_t solution_id, TimeRange range) {
     Statement &st = db_.cached("SELECT min(utime), max(utime), count(*) FROM trajectory_epochs"
-                               " WHERE solution_id = ?1 AND utime >= ?2 AND utime < ?3",
+                               " WHERE solution_id = ?1 AND utime >= ?2 AND utime < ?3" AND_NO_DRAFT_HOLDS_THEM,
                                "read the span of trajectory epochs");
     StatementReset reset(st);
     st.bind(1, solution_id);

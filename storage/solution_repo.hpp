@@ -5,6 +5,7 @@
 #include "storage/solution.hpp"
 #include "storage/time_range.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -50,15 +51,17 @@ public:
     // append_epochs any number of times (in increasing utime; each call its own transaction
     // unless inside one, so other writers get the file between batches), then finish_draft
     // with the summary (summary.id and created_utime ignored, trajectory_epochs counted), the
-    // residuals and the sensor errors, in one transaction. discard_draft deletes it if it is
-    // still a draft (false when it is not: finished, or never begun). Until finished a draft
-    // is not a solution: find, list and the missions' latest solution leave it out.
-    // discard_drafts removes every draft (those a crash left) and returns how many.
+    // residuals and the sensor errors, in one transaction (an Error when the summary's mission
+    // or job is not the draft's). discard_draft deletes it if it is still a draft, its epochs
+    // batch_epochs a transaction (false when it is not a draft: finished, or never begun).
+    // Until finished a draft is not a solution: find, list, the missions' latest solution and
+    // the epoch queries leave it out. discard_drafts removes every draft in one transaction
+    // (those a crash left, at the start of the only geotrajd on the file) and returns how many.
     int64_t begin_draft(int64_t mission_id, std::optional<int64_t> job_id);
     void append_epochs(int64_t draft_id, std::span<const TrajectoryEpochRow> epochs);
     int64_t finish_draft(int64_t draft_id, const SolutionRow &summary, std::span<const DgpsResidualRow> residuals,
                          std::span<const SensorErrorRow> sensor_errors); // returns the epochs stored
-    bool discard_draft(int64_t draft_id);
+    bool discard_draft(int64_t draft_id, std::size_t batch_epochs = 4096);
     int64_t discard_drafts();
 
     std::optional<SolutionRow> find(int64_t solution_id);

@@ -185,6 +185,7 @@ PreparedInput prepare_input(AdjustInput &&input, const AdjustConfig &config) {
     // moving up by the bridged samples before it, so that every sample is read before its place
     // is written; only a vector without room for them is reallocated.
     out.imu = std::move(input.imu);
+    out.imu.reserve(n + inserted); // exactly (a resize alone may double the room)
     out.imu.resize(n + inserted);
     auto gap = out.gaps.rbegin(); // the gaps in reverse, as the samples are moved
     for (std::size_t i = n; i-- > 0;) {

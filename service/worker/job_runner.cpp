@@ -135,6 +135,7 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
         jobs.mark_done(job.id, outcome.solution_id);
         missions.set_state(mission.id, storage::MissionState::Processed);
         tx.commit();
+        draft.committed();
     }
     row.trajectory_epochs = draft.epochs();
     outcome.ok = true;
@@ -143,7 +144,13 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
 
     const int chunks = chunk_count(row.trajectory_epochs, per_chunk);
     if (publisher_.trajectory) {
-        publish_trajectory(mission.name, outcome.solution_id, per_chunk, chunks);
+        try {
+            publish_trajectory(mission.name, outcome.solution_id, per_chunk, chunks);
+        } catch (const std::exception &e) {
+            // The solution is stored and the job done: a failed read back loses chunks, not the job.
+            spdlog::error("job {}: publishing the trajectory of solution {} stopped: {}", job.id, outcome.solution_id,
+                          e.what());
+        }
     }
     if (publisher_.solution) {
         publisher_.solution(solution_message(mission.name, outcome.solution_id, row, errors, chunks, db_.now_utime()));

@@ -18,11 +18,11 @@ TrajectoryDraft::TrajectoryDraft(storage::Database &db, int64_t mission_id, int6
 }
 
 TrajectoryDraft::~TrajectoryDraft() {
-    if (!draft_id_) {
+    if (!draft_id_ || committed_) {
         return;
     }
     try {
-        storage::SolutionRepo(db_).discard_draft(*draft_id_);
+        storage::SolutionRepo(db_).discard_draft(*draft_id_, batch_rows_);
     } catch (const std::exception &e) {
         spdlog::error("job {}: the unfinished solution {} could not be discarded ({}); the next start discards it",
                       job_id_, *draft_id_, e.what());

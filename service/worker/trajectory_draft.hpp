@@ -21,9 +21,9 @@ namespace geotraj::worker {
 class TrajectoryDraft {
 public:
     TrajectoryDraft(storage::Database &db, int64_t mission_id, int64_t job_id, std::size_t batch_rows);
-    // Discards the draft unless it was finished and that was committed (so it must outlive
-    // the caller's Transaction); a failure is logged, never thrown, and the next start of
-    // geotrajd discards what is left.
+    // Discards the draft, a batch of epochs a transaction, unless committed() was called (so it
+    // must outlive the caller's Transaction); a failure is logged, never thrown, and the next
+    // start of geotrajd discards what is left.
     ~TrajectoryDraft();
     TrajectoryDraft(const TrajectoryDraft &) = delete;
     TrajectoryDraft &operator=(const TrajectoryDraft &) = delete;
@@ -37,6 +37,9 @@ public:
     int64_t finish(const storage::SolutionRow &summary, std::span<const storage::DgpsResidualRow> residuals,
                    std::span<const storage::SensorErrorRow> sensor_errors);
 
+    // Says that the transaction finish() ran in was committed: the solution stays.
+    void committed() { committed_ = true; }
+
     int64_t epochs() const { return epochs_; }
 
 private:
@@ -48,6 +51,7 @@ private:
     std::size_t batch_rows_;
     std::vector<storage::TrajectoryEpochRow> batch_;
     std::optional<int64_t> draft_id_; // begun with the first batch
+    bool committed_ = false;
     int64_t epochs_ = 0;
 };
 

@@ -109,53 +109,67 @@ TEST_F(ShortFlight, ShortImuGapsAreBridgedAndReported) {
 
 // The bridged samples go where the missing ones were, into the input's own storage when it
 // has room for them (a long flight is then held once, not twice), around a gap too long to
-// bridge that moves nothing: every recorded sample as recorded, each bridged one at its time
-// with the rates interpolated between its neighbours.
+// bridge that moves nothing, with gaps right after the first sample, before the last and one
+// sample apart, on an IMU clock 200 ppm fast: every recorded sample as recorded with its
+// interval rescaled once, each bridged one at its time with the rates interpolated between its
+// neighbours.
 TEST_F(ShortFlight, BridgedSamplesAreInsertedWhereTheSamplesLie) {
     adjust::AdjustInput in = flight_->input();
     const std::vector<nav::ImuSample> full = in.imu;
-    auto dropped = [](std::size_t i) { return (i >= 1001 && i < 1004) || (i >= 9001 && i < 9011) || i == 12000; };
+    const std::size_t n = full.size();
+    auto dropped = [n](std::size_t i) {
+        return i == 1 || (i >= 1001 && i < 1004) || (i >= 2001 && i < 2003) || (i >= 2004 && i < 2006) ||
+               (i >= 9001 && i < 9011) || i == 12000 || i == n - 2;
+    };
     auto in_break = [](std::size_t i) { return i >= 5001 && i < 5301; }; // 3 s, max_imu_gap_s = 1
     std::vector<nav::ImuSample> holed;
-    holed.reserve(full.size());
-    for (std::size_t i = 0; i < full.size(); ++i) {
+    holed.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
         if (!dropped(i) && !in_break(i)) {
             holed.push_back(full[i]);
+            holed.back().dt_s *= 1.0 + 200e-6; // the IMU's own oscillator 200 ppm fast
         }
     }
     in.imu = std::move(holed);
     const nav::ImuSample *storage = in.imu.data();
     const adjust::PreparedInput p = adjust::prepare_input(std::move(in), config());
     EXPECT_EQ(p.imu.data(), storage) << "bridged in a copy although the input had room";
-    EXPECT_EQ(p.imu_missing, 14);
+    EXPECT_TRUE(p.imu_clock_corrected);
+    EXPECT_EQ(p.imu_missing, 20);
     ASSERT_EQ(p.breaks.size(), 1u);
-    ASSERT_EQ(p.imu.size(), full.size() - 300);
+    ASSERT_EQ(p.imu.size(), n - 300);
     EXPECT_EQ(p.imu[p.breaks[0]].utime, full[5301].utime);
-    ASSERT_EQ(p.bridge_noise.size(), 3u);
-    EXPECT_EQ(p.imu[p.bridge_noise[0].imu_end].utime, full[1004].utime);
-    EXPECT_EQ(p.imu[p.bridge_noise[2].imu_end].utime, full[12001].utime);
+    ASSERT_EQ(p.bridge_noise.size(), 7u);
+    EXPECT_EQ(p.imu[p.bridge_noise[0].imu_end].utime, full[2].utime);
+    EXPECT_EQ(p.imu[p.bridge_noise[6].imu_end].utime, full[n - 1].utime);
     std::size_t k = 0;
-    std::size_t last_recorded = 0; // in full
-    for (std::size_t i = 0; i < full.size(); ++i) {
+    std::size_t last_k = 0, last_i = 0; // the last recorded sample, in p.imu and in full
+    for (std::size_t i = 0; i < n; ++i) {
         if (in_break(i)) {
             continue;
         }
-        const nav::ImuSample &got = p.imu[k++];
+        const nav::ImuSample &got = p.imu[k];
         ASSERT_EQ(got.utime, full[i].utime) << "sample " << i;
         if (!dropped(i)) {
             EXPECT_EQ(got.dtheta_b, full[i].dtheta_b) << "sample " << i;
             EXPECT_EQ(got.dvel_b, full[i].dvel_b) << "sample " << i;
-            last_recorded = i;
-            continue;
+            EXPECT_NEAR(got.dt_s, full[i].dt_s, 1e-6 * full[i].dt_s) << "sample " << i << " rescaled once";
+            last_k = k;
+            last_i = i;
+        } else {
+            std::size_t next = i + 1;
+            while (dropped(next)) {
+                ++next;
+            }
+            const nav::ImuSample &a = p.imu[last_k], &b = p.imu[k + (next - i)];
+            const double w = static_cast<double>(i - last_i) / static_cast<double>(next - last_i);
+            EXPECT_NEAR(got.dt_s, full[i].dt_s, 1e-6 * full[i].dt_s) << "sample " << i;
+            const Eigen::Vector3d rate = (1.0 - w) * a.dtheta_b / a.dt_s + w * b.dtheta_b / b.dt_s;
+            const Eigen::Vector3d accel = (1.0 - w) * a.dvel_b / a.dt_s + w * b.dvel_b / b.dt_s;
+            EXPECT_LT((got.dtheta_b - rate * got.dt_s).norm(), 1e-15) << "sample " << i;
+            EXPECT_LT((got.dvel_b - accel * got.dt_s).norm(), 1e-13) << "sample " << i;
         }
-        std::size_t next = i + 1;
-        while (dropped(next)) {
-            ++next;
-        }
-        const nav::ImuSample &a = full[last_recorded], &b = full[next];
-        const double w = static_cast<double>(i - last_recorded) / static_cast<double>(next - last_recorded);
-        const Eigen::Vector3d rate = (1.0 - w) * a.dtheta_b / a.dt_s + w * b.dtheta_b / b.dt_s;
-        EXPECT_LT((got.dtheta_b - rate * got.dt_s).norm(), 1e-15) << "sample " << i;
+        ++k;
     }
     EXPECT_EQ(k, p.imu.size());
 }

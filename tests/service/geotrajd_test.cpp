@@ -11,6 +11,7 @@
 #include "storage/mission_repo.hpp"
 #include "storage/sample_reader.hpp"
 #include "storage/solution_repo.hpp"
+#include "storage/statement.hpp"
 
 #include <geotraj/solution_t.hpp>
 #include <geotraj/trajectory_t.hpp>
@@ -265,14 +266,21 @@ TEST_F(Geotrajd, KillNineMidStreamThenRestartLosesAndDuplicatesNothing) {
     EXPECT_EQ(crash_jobs[0].state, storage::JobState::Failed);
     EXPECT_EQ(crash_jobs[0].error_message, "no DGPS data: the mission has no DGPS fixes");
     EXPECT_EQ(storage::MissionRepo(db).find(mission_id)->state, storage::MissionState::Failed);
-    // The half-written solution is gone with its rows; the job's failed solution is all that is left.
+    // The half-written solution is gone with its rows (neither job stored a trajectory); the
+    // job's failed solution is all that is left of it.
+    auto count = [&](const std::string &table) {
+        storage::Statement st = db.prepare("SELECT count(*) FROM " + table, "count " + table);
+        st.step();
+        return st.int64(0);
+    };
+    EXPECT_EQ(count("solution_drafts"), 0);
+    EXPECT_EQ(count("trajectory_epochs"), 0);
     storage::SolutionRepo solutions(db);
-    EXPECT_FALSE(solutions.discard_draft(half_written));
-    EXPECT_EQ(solutions.epochs(half_written).size(), 0u);
     const auto earlier_solutions = solutions.list(earlier->mission_id);
     ASSERT_EQ(earlier_solutions.size(), 1u);
     EXPECT_EQ(earlier_solutions[0].status, storage::SolutionStatus::Failed);
     EXPECT_EQ(earlier_solutions[0].trajectory_epochs, 0);
+    EXPECT_FALSE(solutions.discard_draft(half_written));
 }
 
 TEST_F(Geotrajd, ProcessesAReplayedSimulatedFlightAndPublishesEveryChunkAndTheSolution) {

@@ -225,7 +225,10 @@ TEST_F(SolutionsTest, ADraftIsNoSolutionUntilFinishedAndLeavesNothingWhenDiscard
     // Discarded, one at a time or all that a crash left.
     const int64_t dropped = solutions_.begin_draft(mission_, job_);
     solutions_.append_epochs(dropped, all.first(700));
-    EXPECT_TRUE(solutions_.discard_draft(dropped));
+    SolutionRow elsewhere = summary();
+    elsewhere.mission_id = MissionRepo(db_).create("flight2", "D-GEOU", kT0).id;
+    EXPECT_THROW(solutions_.finish_draft(dropped, elsewhere, {}, {}), Error) << "a summary of another mission";
+    EXPECT_TRUE(solutions_.discard_draft(dropped, 64)); // 11 batches and the row
     for (int k = 0; k < 2; ++k) {
         solutions_.append_epochs(solutions_.begin_draft(mission_, std::nullopt), all.first(300));
     }
