@@ -2,6 +2,7 @@
 
 #include "storage/database.hpp"
 #include "storage/error.hpp"
+#include "storage/schema.hpp"
 #include "storage/transaction.hpp"
 
 namespace geotraj::storage {
@@ -13,17 +14,18 @@ namespace {
     " m.imu_missing_by_seq, m.dgps_missing_by_seq"
 constexpr int kMissionColumnCount = 10;
 
+// a solution still being written (storage::SolutionRepo::begin_draft) is not the mission's latest
+#define S_NOT_A_DRAFT GEOTRAJ_SQL_NOT_A_DRAFT("s.id")
+
 #define SUMMARY_COLUMNS                                                                                                \
     MISSION_COLUMNS ", m.imu_count, m.dgps_count,"                                                                     \
                     " (SELECT min(utime) FROM imu_samples WHERE mission_id = m.id),"                                   \
                     " (SELECT max(utime) FROM imu_samples WHERE mission_id = m.id),"                                   \
                     " (SELECT min(utime) FROM dgps_fixes WHERE mission_id = m.id),"                                    \
                     " (SELECT max(utime) FROM dgps_fixes WHERE mission_id = m.id),"                                    \
-                    " (SELECT max(id) FROM solutions s WHERE mission_id = m.id AND" NOT_A_DRAFT "),"                   \
-                    " (SELECT max(id) FROM solutions s WHERE mission_id = m.id AND status = 'ok' AND" NOT_A_DRAFT ")"
-
-// a solution still being written (storage::SolutionRepo::begin_draft) is not the mission's latest
-#define NOT_A_DRAFT " NOT EXISTS (SELECT 1 FROM solution_drafts d WHERE d.solution_id = s.id)"
+                    " (SELECT max(id) FROM solutions s WHERE mission_id = m.id AND" S_NOT_A_DRAFT "),"                 \
+                    " (SELECT max(id) FROM solutions s WHERE mission_id = m.id AND status = 'ok' AND" S_NOT_A_DRAFT    \
+                    ")"
 
 MissionRow decode_mission(const Statement &st) {
     MissionRow m;

@@ -30,6 +30,10 @@ std::span<const Migration> schema_migrations();
 // The schema version this build writes and reads: schema_migrations().size().
 inline constexpr int kSchemaVersion = 4;
 
+// SQL, for string-literal concatenation in the repositories' queries: true when the solution
+// whose id is the SQL expression `id` is not a draft being written (version 4, solution_drafts).
+#define GEOTRAJ_SQL_NOT_A_DRAFT(id) " NOT EXISTS (SELECT 1 FROM solution_drafts d WHERE d.solution_id = " id ")"
+
 // PRAGMA application_id of a geotraj database ("GEOT"), set by step 0.
 inline constexpr int32_t kApplicationId = 0x47454f54;
 

@@ -2,6 +2,7 @@
 
 #include "storage/database.hpp"
 #include "storage/error.hpp"
+#include "storage/schema.hpp"
 #include "storage/transaction.hpp"
 
 #include <algorithm>
@@ -145,10 +146,10 @@ void bind_summary(Statement &st, const SolutionRow &summary, int64_t created_uti
     " iterations, converged, sigma0, global_test_passed, residual_rms_n_m, residual_rms_e_m, residual_rms_d_m,"        \
     " lever_arm_x_m, lever_arm_y_m, lever_arm_z_m, processing_time_s, " INPUT_COLUMNS
 
-// Solutions still being written (solution_drafts) are not solutions yet: every read leaves them out.
-#define NOT_A_DRAFT " NOT EXISTS (SELECT 1 FROM solution_drafts d WHERE d.solution_id = solutions.id)"
-// ... nor are their epochs (of solution ?1) there to read
-#define AND_NO_DRAFT_HOLDS_THEM " AND NOT EXISTS (SELECT 1 FROM solution_drafts d WHERE d.solution_id = ?1)"
+// Solutions still being written (solution_drafts) are not solutions yet: every read leaves them
+// out, and their epochs (of solution ?1) too.
+#define NOT_A_DRAFT GEOTRAJ_SQL_NOT_A_DRAFT("solutions.id")
+#define AND_NO_DRAFT_HOLDS_THEM " AND" GEOTRAJ_SQL_NOT_A_DRAFT("?1")
 
 } // namespace
 

@@ -100,7 +100,7 @@ JobOutcome JobRunner::run(const storage::JobRow &job) {
     try {
         const adjust::AdjustConfig settings = job_settings(config_, missions.settings(mission.id), job.settings);
         result = adjust::run_adjustment(
-            load_mission_input(db_, mission.id), settings,
+            load_mission_input(db_, mission), settings,
             [&](const std::string &line) { spdlog::debug("job {}: {}", job.id, line); }, stop_requested_,
             [&](const adjust::TrajectoryEpoch &e) { draft.add(epoch_row(e)); });
     } catch (const adjust::Cancelled &) {

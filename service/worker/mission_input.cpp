@@ -1,17 +1,17 @@
 #include "service/worker/mission_input.hpp"
 
-#include "storage/mission_repo.hpp"
+#include "storage/mission.hpp"
 #include "storage/sample_reader.hpp"
 
 namespace geotraj::worker {
 
-adjust::AdjustInput load_mission_input(storage::Database &db, int64_t mission_id) {
+adjust::AdjustInput load_mission_input(storage::Database &db, const storage::MissionRow &mission) {
+    const int64_t mission_id = mission.id;
     storage::SampleReader reader(db);
     adjust::AdjustInput input;
     // with room for the samples the recording lost, which the engine bridges where they lie
     // (adjust::prepare_input) instead of in a second copy
-    const int64_t lost = storage::MissionRepo(db).get(mission_id).imu_missing_by_seq;
-    input.imu.reserve(static_cast<size_t>(reader.count_imu(mission_id) + lost));
+    input.imu.reserve(static_cast<size_t>(reader.count_imu(mission_id) + mission.imu_missing_by_seq));
     reader.for_each_imu(mission_id, storage::TimeRange::all(), [&](const storage::ImuRow &r) {
         nav::ImuSample s;
         s.utime = r.utime;

@@ -7,10 +7,11 @@
 
 namespace geotraj::storage {
 class Database;
-}
+struct MissionRow;
+} // namespace geotraj::storage
 
 namespace geotraj::worker {
 
-adjust::AdjustInput load_mission_input(storage::Database &db, int64_t mission_id);
+adjust::AdjustInput load_mission_input(storage::Database &db, const storage::MissionRow &mission);
 
 } // namespace geotraj::worker
