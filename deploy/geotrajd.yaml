@@ -77,6 +77,10 @@ engine:
   # velocity observed as zero with this std per axis, m/s, every second, each with a zero
   # angular-rate update (its std from the data); 0 turns both off.
   zupt_std_mps: 0.005
+  # The smoother tests lever_arm_m against the data and estimates a component only when they
+  # reject it (a sign or an axis read the other way), saying so in the solution's note; false
+  # holds the lever arm as set. estimate_lever_arm: true estimates all three.
+  check_lever_arm: true
   # A known IMU-GNSS timing offset, ms, added to every DGPS time (a receiver whose position
   # tags are late by 20 ms takes -20); 0 (the default) for none. Within -1000 and 1000.
   gnss_time_offset_ms: 0

@@ -209,7 +209,7 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
                             {"components", noise}};
     }
     j["lever_arm_m"] = vector_json(result.lever_arm_m);
-    j["lever_arm_estimated"] = config.estimate_lever_arm;
+    j["lever_arm_estimated"] = config.estimate_lever_arm || result.lever_arm_m != config.lever_arm_m;
     j["time_s"] = {{"processing", s.processing_time_s},
                    {"mechanization", s.mechanization_time_s},
                    {"solve", s.solve_time_s},

@@ -102,6 +102,7 @@ std::vector<std::string> setting_keys() {
             "bias_model",
             "lever_arm_m",
             "estimate_lever_arm",
+            "check_lever_arm",
             "arc_length_s",
             "arw_deg_per_sqrt_h",
             "vrw_mps_per_sqrt_h",
@@ -162,6 +163,8 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.lever_arm_m = parse_vector3(key, value);
     } else if (key == "estimate_lever_arm") {
         c.estimate_lever_arm = parse_bool(key, value);
+    } else if (key == "check_lever_arm") {
+        c.check_lever_arm = parse_bool(key, value);
     } else if (key == "arc_length_s") {
         c.arc_length_s = value == "mission" ? 0.0 : parse_double(key, value);
     } else if (key == "arw_deg_per_sqrt_h") {

@@ -40,6 +40,10 @@ struct AdjustConfig {
     // more unknowns when estimate_lever_arm is set (then lever_arm_m is the initial value).
     Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();
     bool estimate_lever_arm = false;
+    // Without estimate_lever_arm, the smoother tests lever_arm_m against the data (the Wald test
+    // of a constant lever-arm correction at outlier_alpha) and, when they reject it, estimates
+    // it (smoother.hpp); false holds lever_arm_m whatever the data show.
+    bool check_lever_arm = true;
 
     // Arc length, s; 0 means one arc over the whole mission (the paper's formulation).
     double arc_length_s = 60.0;

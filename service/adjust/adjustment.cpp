@@ -18,7 +18,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -541,6 +543,23 @@ std::vector<EstimatedParameter> noise_parameters(const NoiseModel &m, const Nois
 namespace {
 
 // The scale factors of the result (parameters and sensor_errors) as the smoother estimated them.
+// The lever arm as the smoother has it, when it estimated or moved it: the parameters list it
+// (lever_arm_x y z, after the sensor errors) with the smoother's std.
+void update_lever_arm(AdjustResult &result, const SmootherResult &sm) {
+    result.lever_arm_m = sm.lever_arm_b;
+    const char *names[] = {"lever_arm_x", "lever_arm_y", "lever_arm_z"};
+    for (int i = 0; i < 3; ++i) {
+        auto p = std::find_if(result.parameters.begin(), result.parameters.end(),
+                              [&](const EstimatedParameter &e) { return e.name == names[i]; });
+        if (p == result.parameters.end()) {
+            result.parameters.push_back({names[i], 0.0, 0.0, "m"});
+            p = std::prev(result.parameters.end());
+        }
+        p->value = sm.lever_arm_b[i];
+        p->std = sm.lever_arm_std[i];
+    }
+}
+
 void update_scale_factors(AdjustResult &result, const SmootherResult &sm) {
     const auto names = nav::imu_error_names(nav::ImuErrorSet::BiasScale);
     for (EstimatedParameter &p : result.parameters) {
@@ -935,6 +954,24 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
                 selection_note +=
                     std::string(selection_note.empty() ? "" : "; ") + "the " + walks[g - kDgpsHorizontalWalk] +
                     " time-correlated DGPS error is held at its setting: the data do not show it (Akaike's rule)";
+            }
+        }
+        if (sm.lever_arm_moved) {
+            update_lever_arm(result, sm);
+            if (!config.estimate_lever_arm) {
+                std::string moved;
+                for (int i = 0; i < 3; ++i) {
+                    if (sm.lever_arm_std[i] > 0.0) {
+                        char buf[160];
+                        std::snprintf(buf, sizeof buf, "%s%c %.3f m, not %.3f m (std %.3f m)",
+                                      moved.empty() ? "" : "; ", "xyz"[i], sm.lever_arm_b[i], config.lever_arm_m[i],
+                                      sm.lever_arm_std[i]);
+                        moved += buf;
+                    }
+                }
+                selection_note += std::string(selection_note.empty() ? "" : "; ") +
+                                  "the data reject the lever arm set: the solution uses the components they show (" +
+                                  moved + "; check_lever_arm)";
             }
         }
         if (nav::imu_error_count(config.sensor_errors) >= 12) {

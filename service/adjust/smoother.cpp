@@ -18,23 +18,31 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 namespace geotraj::adjust {
 
 namespace {
 
-// While the noise model is estimated, DGPS epochs are rejected at this significance only.
+// An outlier pulls the smoothed residuals of its neighbours too: of the epochs above the
+// test, one per this window is rejected in a round (reject_outliers).
+constexpr int64_t kOutlierWindowUs = 1'000'000;
+// Before the noise model is estimated, only errors this improbable are rejected.
 constexpr double kGrossErrorAlpha = 1e-7;
 // The nominal is moved to the smoothed solution and the smoother run again while a correction
 // exceeds this fraction of its std, at most this many times in all.
 constexpr double kRelinearizeBelow = 0.1;
-constexpr int kMaxRelinearizations = 6;
+constexpr int kMaxRelinearizations = 10;
 // A full relinearization step counts as progress when it shrinks the correction below this
 // fraction of the one before; otherwise the next step is halved.
 constexpr double kMinShrink = 0.7;
-// The noise model is estimated in the first runs only: it changes little once the nominal is
-// close, and each estimate costs tens of filter and smoother runs over the nodes.
+// The noise model is estimated in the first runs, and again at most kExtraNoiseEstimates
+// times when what it was fitted to changed (outliers taken out, the lever arm moved): it
+// changes little once the nominal is close, and each estimate costs tens of filter and
+// smoother runs over the nodes.
 constexpr int kNoiseEstimatePasses = 2;
+constexpr int kExtraNoiseEstimates = 2;
+constexpr double kNoiseRefitShare = 0.01; // of the DGPS fixes taken out or back since the fit
 
 // Propagation steps are at most this long, s: the error model changes with the attitude and
 // the specific force, and over 50 ms a turn of 5 deg/s moves the attitude by 0.25 deg.
@@ -150,6 +158,7 @@ Observation make_observation(const SmootherSetup &s, std::size_t j, const nav::N
     o.H.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
     o.H.block<3, 3>(0, 6) = nav::skew(C * l_b);
     o.H.block<3, 3>(0, kDgpsErrorStates).setIdentity(); // the fix errs by its correlated error too
+    o.G.topRows<3>() = C;                               // with l_true = l + b: + C_bn b
     o.var.head<3>() = (scale * fix.std_ned_m).cwiseAbs2();
     if (fix.has_velocity && s.config.use_dgps_velocity) {
         o.dim = 6;
@@ -157,6 +166,9 @@ Observation make_observation(const SmootherSetup &s, std::size_t j, const nav::N
         o.y.tail<3>() = fix.vel_n - v_ant;
         o.H.block<3, 3>(3, 3) = -Eigen::Matrix3d::Identity();
         o.H.block<3, 3>(3, 6) = nav::skew(v_ant - x.vel_n);
+        // v_ant = v + C_bn (w_eb^b x l) (lever_arm_velocity_n): + C_bn [w x] b, the earth rate
+        // (7e-5 rad/s) left out of w
+        o.G.bottomRows<3>() = C * nav::skew(w_ib_b);
         o.var.tail<3>() = (scale * fix.std_vel_ned_mps).cwiseAbs2();
     }
     o.H = o.H * u.asDiagonal();
@@ -636,6 +648,92 @@ double relinearize(const std::vector<Node> &nodes, const std::vector<std::size_t
     return largest;
 }
 
+// The lever arm's correction b from the last run (LeverArmRegression in smoother_nodes.hpp),
+// with the prior lever_arm_prior_m about the settings' lever arm l0: minimizing
+// sum |nu - E b|^2_S^-1 + |l + b - l0|^2 / s^2 over the free components, N b_F = g_F with
+// N = sum E^T S^-1 E + I / s^2 and g = sum E^T S^-1 nu - (l - l0) / s^2.
+// Which components are free: all of them with estimate_lever_arm; otherwise a component stays
+// at the settings' value until the data reject it, by data snooping on the components
+// (Baarda 1968): the w-test of a bias in each held component given the free ones,
+// w^2 = g_c^2 / N_c with the Schur complements N_c = N_jj - N_jF N_FF^-1 N_Fj and
+// g_c = g_j - N_jF N_FF^-1 g_F, chi^2(1) when the component is right; the largest above the
+// outlier_alpha quantile is freed, and the test repeated. A lever arm is measured to a
+// centimetre or so and mistaken by a blunder in one axis (a sign, an axis read the other way),
+// so the components the data barely see keep their measured values.
+struct LeverArmStep {
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    Eigen::Vector3d std = Eigen::Vector3d::Zero(); // 0 for a held component
+    double largest_ratio = 0.0;                    // max |b_i| / std_i over the free ones
+};
+
+LeverArmStep lever_arm_step(const LeverArmRegression &reg, const Eigen::Vector3d &l, const AdjustConfig &config,
+                            std::array<bool, 3> &free) {
+    const double w = 1.0 / (config.lever_arm_prior_m * config.lever_arm_prior_m);
+    const Eigen::Matrix3d N = reg.information + w * Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d g = reg.normal - w * (l - config.lever_arm_m);
+    // the free components' N_FF^-1 (zero rows and columns elsewhere)
+    auto free_inverse = [&N](const std::array<bool, 3> &f) {
+        std::vector<int> idx;
+        for (int i = 0; i < 3; ++i) {
+            if (f[static_cast<std::size_t>(i)]) {
+                idx.push_back(i);
+            }
+        }
+        const auto k = static_cast<Eigen::Index>(idx.size());
+        Eigen::MatrixXd N_ff(k, k);
+        for (Eigen::Index a = 0; a < k; ++a) {
+            for (Eigen::Index c = 0; c < k; ++c) {
+                N_ff(a, c) = N(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(c)]);
+            }
+        }
+        const Eigen::MatrixXd inv =
+            k > 0 ? Eigen::MatrixXd(N_ff.ldlt().solve(Eigen::MatrixXd::Identity(k, k))) : Eigen::MatrixXd();
+        Eigen::Matrix3d out = Eigen::Matrix3d::Zero();
+        for (Eigen::Index a = 0; a < k; ++a) {
+            for (Eigen::Index c = 0; c < k; ++c) {
+                out(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(c)]) = inv(a, c);
+            }
+        }
+        return out;
+    };
+    if (config.estimate_lever_arm) {
+        free = {true, true, true};
+    } else {
+        const double crit = chi2_quantile(1.0 - config.outlier_alpha, 1.0);
+        for (;;) {
+            const Eigen::Matrix3d inv = free_inverse(free);
+            int worst = -1;
+            double worst_w2 = crit;
+            for (int j = 0; j < 3; ++j) {
+                if (free[static_cast<std::size_t>(j)]) {
+                    continue;
+                }
+                const double N_c = N(j, j) - N.row(j).dot(inv * N.col(j));
+                const double g_c = g[j] - N.row(j).dot(inv * g);
+                const double w2 = N_c > 0.0 ? g_c * g_c / N_c : 0.0;
+                if (w2 > worst_w2) {
+                    worst = j;
+                    worst_w2 = w2;
+                }
+            }
+            if (worst < 0) {
+                break;
+            }
+            free[static_cast<std::size_t>(worst)] = true;
+        }
+    }
+    const Eigen::Matrix3d inv = free_inverse(free);
+    LeverArmStep st;
+    st.b = inv * g;
+    st.std = inv.diagonal().cwiseMax(0.0).cwiseSqrt();
+    for (int i = 0; i < 3; ++i) {
+        if (st.std[i] > 0.0) {
+            st.largest_ratio = std::max(st.largest_ratio, std::abs(st.b[i]) / st.std[i]);
+        }
+    }
+    return st;
+}
+
 } // namespace
 
 SmootherResult smooth_trajectory(const SmootherSetup &setup) {
@@ -653,6 +751,21 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     double prev_correction = 1e300;
     ScaleGroupsHeld held{};
     bool scales_selected = false, model_changed_before = false;
+    // the observations the outlier test rejected, kept over the runs (each builds its nodes
+    // anew): DGPS fixes by index, zero-velocity updates by time
+    std::vector<char> dgps_out(setup.input.dgps.size(), 0);
+    std::vector<int64_t> zupt_out;
+    // The lever arm: estimated when the settings say so (then also by the least-squares stage),
+    // or tested against the data and moved once they reject the settings' value (check_lever_arm)
+    const bool lever_free = config.estimate_lever_arm || config.check_lever_arm;
+    bool lever_moved = false, noise_again = false;
+    std::array<bool, 3> lever_axes{}; // the components estimated (lever_arm_step)
+    int extra_noise_estimates = kExtraNoiseEstimates;
+    LeverArmRegression lever;
+    std::array<double, 7> crit_by_dim{};
+    for (int d = 1; d < 7; ++d) {
+        crit_by_dim[static_cast<std::size_t>(d)] = chi2_quantile(1.0 - config.outlier_alpha, d);
+    }
     for (int pass = 1;; ++pass) {
         const SmootherSetup current{setup.input,        setup.config, setup.arcs,
                                     setup.layout,       est,          setup.output_interval_us,
@@ -677,6 +790,31 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 b.nodes = {};
             });
 
+        for (Node &n : nodes) {
+            for (Observation &o : n.obs) {
+                o.rejected = o.zero_velocity ? std::find(zupt_out.begin(), zupt_out.end(), n.utime) != zupt_out.end()
+                                             : dgps_out[o.dgps] != 0;
+            }
+        }
+        // keeps the nodes' rejections for the runs that follow; returns how many DGPS fixes' changed
+        auto record_exclusions = [&] {
+            zupt_out.clear();
+            std::size_t dgps_changed = 0;
+            for (const Node &n : nodes) {
+                for (const Observation &o : n.obs) {
+                    if (o.zero_velocity) {
+                        if (o.rejected) {
+                            zupt_out.push_back(n.utime);
+                        }
+                    } else {
+                        dgps_changed += (dgps_out[o.dgps] != 0) != o.rejected ? 1 : 0;
+                        dgps_out[o.dgps] = o.rejected ? 1 : 0;
+                    }
+                }
+            }
+            return dgps_changed;
+        };
+
         FilterSettings fs;
         fs.threads = setup.threads;
         // the sensor-error prior is about zero (the gyro biases: about what a rest shows): its
@@ -687,11 +825,36 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             (arc_sensor_errors(est, setup.layout, 0) - centre).cwiseQuotient(u.segment<12>(kSensorErrorStates));
         fs.dgps_tau_s = config.dgps_correlation_time_s;
         fs.prior_P = prior_std(config, held).cwiseQuotient(u).cwiseAbs2().asDiagonal();
-        if (config.noise_model == NoiseModelMode::Estimate && pass <= kNoiseEstimatePasses) {
-            // While the model is estimated only gross errors are rejected (a wrong start would
-            // otherwise reject the very epochs that show it is wrong).
-            fs.crit3 = chi2_quantile(1.0 - kGrossErrorAlpha, 3.0);
-            fs.crit6 = chi2_quantile(1.0 - kGrossErrorAlpha, 6.0);
+        fs.q = model.q;
+        fs.r = model.r;
+        if (pass == 1 && config.max_rejection_rounds > 0) {
+            // Gross errors out before the noise model is fitted (a blunder of metres among
+            // centimetre fixes would be taken for noise and hide itself): the smoothed residuals'
+            // test at kGrossErrorAlpha over the scale the median test shows, since the settings'
+            // noise model may be far too tight for the IMU. Whatever fits once the nominal is
+            // close comes back (reject_outliers).
+            filter_nodes(nodes, fs);
+            smooth_nodes(nodes);
+            for (int round = 0; round < config.max_rejection_rounds; ++round) {
+                const double scale = robust_test_scale(nodes, fs.r);
+                std::array<double, 7> gross{};
+                for (std::size_t d = 1; d < gross.size(); ++d) {
+                    gross[d] = scale * chi2_quantile(1.0 - kGrossErrorAlpha, static_cast<double>(d));
+                }
+                if (reject_outliers(nodes, fs.r, gross, kOutlierWindowUs) == 0) {
+                    break;
+                }
+                filter_nodes(nodes, fs);
+                smooth_nodes(nodes);
+            }
+            record_exclusions();
+        }
+        if (config.noise_model == NoiseModelMode::Estimate &&
+            (pass <= kNoiseEstimatePasses || (noise_again && extra_noise_estimates > 0))) {
+            if (pass > kNoiseEstimatePasses) {
+                --extra_noise_estimates;
+            }
+            noise_again = false;
             // The noise model is that of the IMU in motion, from the DGPS epochs: the zero-velocity
             // updates are pseudo-observations whose std is a setting, and at rest a MEMS IMU's
             // errors are not those of motion (vibration, dynamics), so a stationary model fitted to
@@ -710,23 +873,36 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         }
         fs.q = model.q;
         fs.r = model.r;
-        // While the nominal is far from the solution (the run before moved it by more than its
-        // std) the innovations measure the linearization, not blunders: only gross errors are
-        // rejected then, and the epochs are tested at outlier_alpha once the nominal is close.
-        const bool test = config.max_rejection_rounds > 0;
-        auto run = [&](double alpha) {
-            fs.crit3 = test ? chi2_quantile(1.0 - alpha, 3.0) : 0.0;
-            fs.crit6 = test ? chi2_quantile(1.0 - alpha, 6.0) : 0.0;
-            filter_nodes(nodes, fs);
+        auto run = [&] {
+            if (lever_free) {
+                filter_nodes(nodes, fs, lever);
+            } else {
+                filter_nodes(nodes, fs);
+            }
             smooth_nodes(nodes);
         };
-        const bool far = prev_correction > 1.0;
-        run(far ? kGrossErrorAlpha : config.outlier_alpha);
+        run();
         r.relinearizations = pass;
         Estimate next = est;
         r.largest_correction = relinearize(nodes, arc_start, setup.layout, sensor_errors, 1.0, next);
-        if (far && r.largest_correction < 1.0) {
-            run(config.outlier_alpha); // close now: the same nodes, tested
+        // The epochs are tested once the nominal is close (while it is more than its std away,
+        // the residuals measure the linearization, not blunders): rounds of data snooping on
+        // the smoothed residuals, each followed by a run without what it rejected.
+        int changes = 0;
+        for (int round = 0; r.largest_correction < 1.0 && round < config.max_rejection_rounds; ++round) {
+            const int n = reject_outliers(nodes, fs.r, crit_by_dim, kOutlierWindowUs);
+            if (n == 0) {
+                break;
+            }
+            changes += n;
+            run();
+        }
+        if (changes > 0) {
+            // the noise model was fitted with these outliers in (they inflate the DGPS factors);
+            // the few a right model rejects at outlier_alpha do not move it
+            const std::size_t changed = record_exclusions();
+            noise_again = noise_again || static_cast<double>(changed) >
+                                             kNoiseRefitShare * static_cast<double>(setup.input.dgps.size());
             next = est;
             r.largest_correction = relinearize(nodes, arc_start, setup.layout, sensor_errors, 1.0, next);
         }
@@ -738,6 +914,29 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             // the solution the problem is linear and full steps are right.
             next = est;
             relinearize(nodes, arc_start, setup.layout, sensor_errors, 0.5, next);
+        }
+        if (lever_free && r.largest_correction < 1.0) {
+            // once the nominal is close, as the outlier test
+            const LeverArmStep ls = lever_arm_step(lever, est.lever_arm_b, config, lever_axes);
+            r.lever_arm_std = ls.std;
+            if (lever_axes[0] || lever_axes[1] || lever_axes[2]) {
+                // the observations as the corrected lever arm gives them, y - G b (linear in b),
+                // smoothed again, so that the states the next run starts from go with it
+                for (Node &n : nodes) {
+                    for (Observation &o : n.obs) {
+                        o.y.head(o.dim) -= o.G.topRows(o.dim) * ls.b;
+                    }
+                }
+                run();
+                next = est;
+                next.lever_arm_b = est.lever_arm_b + ls.b;
+                r.largest_correction =
+                    std::max(relinearize(nodes, arc_start, setup.layout, sensor_errors, 1.0, next), ls.largest_ratio);
+                r.lever_arm_std = lever_arm_step(lever, next.lever_arm_b, config, lever_axes).std;
+                // the noise model was fitted to residuals the wrong lever arm shaped
+                noise_again = noise_again || ls.largest_ratio > 1.0;
+                lever_moved = true;
+            }
         }
         bool model_changed = false;
         if (!scales_selected && r.largest_correction < 1.0 && sensor_errors >= 12) {
@@ -752,6 +951,8 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         est = std::move(next);
     }
     r.noise = model;
+    r.lever_arm_b = est.lever_arm_b;
+    r.lever_arm_moved = lever_moved;
     if (sensor_errors >= 12) {
         // the nominal est is the last run's; its smoothed correction is below 0.1 std
         const ErrorVector err = nodes.front().z_s.cwiseProduct(u);
@@ -792,7 +993,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             for (int i = 0; i < 3; ++i) {
                 res.w[i] = Q(i, i) > 0.0 ? -e[i] / std::sqrt(Q(i, i)) : 0.0;
             }
-            res.test_statistic = o.T;
+            res.test_statistic = outlier_statistic(n, o, model.r).value_or(0.0);
             res.rejected = o.rejected;
             r.rejected[o.dgps] = o.rejected ? 1 : 0;
             r.residuals.push_back(res);

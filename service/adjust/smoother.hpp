@@ -43,10 +43,25 @@
 // and, in the output pass, smoothed again over short propagation steps between them and
 // interpolated linearly to every IMU sample.
 //
-// Quality control is the filter's: each DGPS epoch's innovation is tested against its
-// predicted covariance, T = nu^T S^-1 nu ~ chi^2(dim) at outlier_alpha (Teunissen 2000,
-// "local test" of the recursive case), and sigma0 comes from the sum of the normalized
-// innovations, which are independent when the model is right (Teunissen & Salzmann 1989).
+// Quality control is the batch's: once the nominal is close, each epoch's smoothed residual is
+// tested against its covariance, T = e^T (R - H P_s H^T)^-1 e ~ chi^2(dim) at outlier_alpha
+// (data snooping, Baarda 1968), in rounds (reject_outliers in smoother_nodes.hpp: the largest
+// per second, and back what fits again), each followed by a run without what it rejected.
+// The forward filter's own innovation test (Teunissen 2000's "local test" of the recursive
+// case) was the first choice and is not used: a rejected fix makes the next prediction worse,
+// so after an outage with a noise model a little optimistic it rejected every fix that
+// followed (the real walk with its data sheet's noise figures: 314 of 411, 11 m off;
+// tests/client/commands/third_party_flights_test.cpp). sigma0 comes from the sum of the
+// normalized innovations of the epochs used, which are independent when the model is right
+// (Teunissen & Salzmann 1989).
+// The lever arm is tested the same way (check_lever_arm): a constant correction of it is
+// estimated from the innovations by the augmented filter's regression (LeverArmRegression in
+// smoother_nodes.hpp), each component held at its setting until the w-test of a bias in it
+// rejects the setting, then estimated with the rest (lever_arm_step in smoother.cpp); the
+// nominal moves with it, and the noise model is estimated again once it has moved by more than
+// its std (a wrong lever arm makes the IMU look noisy: on the real walk, given the README's
+// lever arm, the noise model came out with VRW 1.7 m/s/rt-h and the withheld fixes 0.155 m off;
+// with the lever arm the data show, 0.043 m).
 #pragma once
 
 #include "service/adjust/adjust_config.hpp"
@@ -108,6 +123,11 @@ struct SmootherResult {
     std::array<bool, 2> scales_held{}; // accelerometer, gyro
     int64_t zupt_used = 0;             // zero-velocity updates (static periods), rejected included
     int64_t zupt_rejected = 0;
+    // The lever arm of the last run's nominal: the settings' (or the least-squares stage's
+    // estimate) unless the smoother moved it (lever_arm_step in smoother.cpp), with its std.
+    Eigen::Vector3d lever_arm_b = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lever_arm_std = Eigen::Vector3d::Zero();
+    bool lever_arm_moved = false;
     int relinearizations = 0;        // smoother runs, each about the nominal the one before smoothed
     double largest_correction = 0.0; // of the last run, in std: below 0.1 when the runs converged
 };

@@ -1,8 +1,13 @@
 #include "service/adjust/smoother_nodes.hpp"
 
 #include "service/adjust/adjust_error.hpp"
+#include "service/adjust/statistics.hpp"
 
 #include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cstdlib>
+#include <optional>
 
 namespace geotraj::adjust {
 
@@ -56,8 +61,12 @@ Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s) {
     return Eigen::Vector3d(h, h, v).cwiseMax(1e-6 * unit * unit) / (unit * unit);
 }
 
-double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) {
+namespace {
+
+// filter_nodes, with the lever-arm regression when `lever_arm` is given.
+double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegression *lever_arm) {
     double log_likelihood = 0.0;
+    Eigen::Matrix<double, kErrorStates, 3> A = Eigen::Matrix<double, kErrorStates, 3>::Zero();
     ErrorVector z = fs.prior_z;
     ErrorMatrix P = fs.prior_P;
     P.block<3, kErrorStates>(kDgpsErrorStates, 0).setZero();
@@ -68,12 +77,14 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) {
         if (k > 0) {
             z = n.Phi * z + n.shift;
             P = symmetric(n.Phi * P * n.Phi.transpose() + process_noise(n, fs.q));
+            if (lever_arm != nullptr) {
+                A = n.Phi * A;
+            }
         }
         n.z_p = z;
         n.P_p = P;
         for (Observation &o : n.obs) {
-            if (o.zero_velocity && !fs.use_zero_velocity) {
-                o.rejected = false;
+            if (o.rejected || (o.zero_velocity && !fs.use_zero_velocity)) {
                 continue;
             }
             const int d = o.dim;
@@ -91,14 +102,16 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) {
                 throw AdjustError("the smoother's innovation covariance is not positive definite");
             }
             o.T = nu.dot(llt.solve(nu));
-            const double crit = d == 3 ? fs.crit3 : fs.crit6;
-            o.rejected = crit > 0.0 && o.T > crit;
-            if (o.rejected) {
-                continue;
-            }
             log_likelihood -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + o.T);
             const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
             z += K * nu;
+            if (lever_arm != nullptr) {
+                const Eigen::MatrixXd E = H * A + o.G.topRows(d);
+                const Eigen::MatrixXd SiE = llt.solve(E);
+                lever_arm->information += E.transpose() * SiE;
+                lever_arm->normal += SiE.transpose() * nu;
+                A -= K * E;
+            }
             // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T
             const ErrorMatrix IKH = ErrorMatrix::Identity() - K * H;
             P = symmetric(IKH * P * IKH.transpose() + K * var.asDiagonal() * K.transpose());
@@ -107,6 +120,98 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) {
         n.P_f = P;
     }
     return log_likelihood;
+}
+
+} // namespace
+
+double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) { return filter(nodes, fs, nullptr); }
+
+double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegression &lever_arm) {
+    lever_arm = {};
+    return filter(nodes, fs, &lever_arm);
+}
+
+std::optional<double> outlier_statistic(const Node &n, const Observation &o, const DgpsFactors &r) {
+    const int d = o.dim;
+    const Eigen::MatrixXd H = o.H.topRows(d);
+    // used: Q_e = R - H P_s H^T, the covariance of the smoothed residual (Koch 1999 eq. 3.101);
+    // left out: R + H P_s H^T, that of its prediction by the rest
+    Eigen::MatrixXd Q = H * n.P_s * H.transpose();
+    if (!o.rejected) {
+        Q = -Q;
+    }
+    for (int i = 0; i < d; ++i) {
+        const double var = o.var[i] * r[static_cast<std::size_t>(variance_group(o, i))];
+        Q(i, i) += var;
+        if (Q(i, i) <= 1e-4 * var) {
+            return std::nullopt; // a component the data cannot check (redundancy number ~0)
+        }
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(Q);
+    if (llt.info() != Eigen::Success) {
+        return std::nullopt;
+    }
+    const Eigen::VectorXd e = o.y.head(d) - H * n.z_s;
+    return e.dot(llt.solve(e));
+}
+
+double robust_test_scale(const std::vector<Node> &nodes, const DgpsFactors &r) {
+    std::vector<double> ratios;
+    for (const Node &n : nodes) {
+        for (const Observation &o : n.obs) {
+            if (o.rejected || o.zero_velocity) {
+                continue;
+            }
+            if (const std::optional<double> T = outlier_statistic(n, o, r)) {
+                ratios.push_back(*T / chi2_quantile(0.5, o.dim));
+            }
+        }
+    }
+    if (ratios.empty()) {
+        return 1.0;
+    }
+    const auto mid = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+    std::nth_element(ratios.begin(), mid, ratios.end());
+    return std::max(1.0, *mid);
+}
+
+int reject_outliers(std::vector<Node> &nodes, const DgpsFactors &r, const std::array<double, 7> &crit_by_dim,
+                    int64_t window_us) {
+    struct Candidate {
+        Observation *o;
+        int64_t utime;
+        double ratio; // T / its critical value
+    };
+    std::vector<Candidate> candidates;
+    int changed = 0;
+    for (Node &n : nodes) {
+        for (Observation &o : n.obs) {
+            const std::optional<double> T = outlier_statistic(n, o, r);
+            if (!T) {
+                continue;
+            }
+            const double crit = crit_by_dim[static_cast<std::size_t>(o.dim)];
+            if (o.rejected && *T < crit) {
+                o.rejected = false; // the rest predict it well again (its neighbours' outlier is out)
+                ++changed;
+            } else if (!o.rejected && *T > crit) {
+                candidates.push_back({&o, n.utime, *T / crit});
+            }
+        }
+    }
+    // strongest first; one per window, since an outlier also pulls its neighbours' residuals
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate &a, const Candidate &b) { return a.ratio > b.ratio; });
+    std::vector<int64_t> taken;
+    for (const Candidate &c : candidates) {
+        const bool near =
+            std::any_of(taken.begin(), taken.end(), [&](int64_t t) { return std::llabs(t - c.utime) < window_us; });
+        if (!near) {
+            c.o->rejected = true;
+            taken.push_back(c.utime);
+        }
+    }
+    return changed + static_cast<int>(taken.size());
 }
 
 void smooth_nodes(std::vector<Node> &nodes) {

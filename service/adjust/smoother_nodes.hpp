@@ -13,12 +13,14 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace geotraj::adjust {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6xE = Eigen::Matrix<double, 6, kErrorStates>;
+using Matrix6x3d = Eigen::Matrix<double, 6, 3>;
 
 // The smoother works on z = D^-1 x, D = diag(units), so that the variances of well-determined
 // states are of one order instead of spanning 1e-16 (rad/s)^2 to 1e2 m^2: position m,
@@ -41,6 +43,9 @@ struct Observation {
     Matrix6xE H = Matrix6xE::Zero();
     Vector6d y = Vector6d::Zero();
     Vector6d var = Vector6d::Ones();
+    // dy / d l_b: how the observation changes with the lever arm (body FRD, m), for its test
+    // in filter_nodes (zero for the zero-velocity updates)
+    Matrix6x3d G = Matrix6x3d::Zero();
     bool fixed = true; // FIX_FIXED (the variance groups, dgps_group)
     double T = 0.0;    // nu^T S^-1 nu of the innovation
     bool rejected = false;
@@ -103,20 +108,58 @@ struct FilterSettings {
     NoiseDensities q{};
     DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
     bool use_zero_velocity = true; // false: the zero-velocity updates are left out
-    double crit3 = 0.0;            // innovation test: reject when T exceeds (0 = no test)
-    double crit6 = 0.0;
-    int threads = 1; // for the noise model's score
+    int threads = 1;               // for the noise model's score
 };
 
 // The stationary variance of each DGPS error state, q tau / 2 (Gelb 1974 eq. 3.8-6), in the
 // scaled units: the prior at the first node.
 Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s);
 
-// The forward Kalman filter over the nodes (Joseph-form update; Groves 2013 eq. 3.15-3.24),
-// with the innovation test of every DGPS epoch. Returns the log-likelihood of the accepted
-// epochs' innovations, -1/2 sum (ln det S + nu^T S^-1 nu) (without the constant; Schweppe
-// 1965). Throws AdjustError when an innovation covariance is not positive definite.
+// The forward Kalman filter over the nodes (Joseph-form update; Groves 2013 eq. 3.15-3.24).
+// The observations marked rejected are left out; every other one's normalized innovation
+// nu^T S^-1 nu is kept in its T. Returns the log-likelihood of the used epochs' innovations,
+// -1/2 sum (ln det S + nu^T S^-1 nu) (without the constant; Schweppe 1965). Throws
+// AdjustError when an innovation covariance is not positive definite.
 double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings);
+
+// A constant correction b of the lever arm, l_true = l + b, estimated from the filter's
+// innovations by generalized least squares: the regression effects of the augmented Kalman
+// filter (de Jong 1991, "The diffuse Kalman filter", §2; Harvey 1989 §3.4.3). With A_k the
+// sensitivity of the predicted state to b (A = Phi A over an interval, A -= K E at an update),
+// each innovation is nu(b) = nu - E b with E = H A + G, so that
+//   b = (sum E^T S^-1 E)^-1 sum E^T S^-1 nu,   cov(b) = (sum E^T S^-1 E)^-1,
+// exact for the linear model about the nominal; filter_nodes accumulates the two sums.
+struct LeverArmRegression {
+    Eigen::Matrix3d information = Eigen::Matrix3d::Zero(); // sum E^T S^-1 E
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();      // sum E^T S^-1 nu
+};
+double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings, LeverArmRegression &lever_arm);
+
+// The outlier test statistic of observation o at smoothed node n (after smooth_nodes): for a
+// used observation T = e^T Q_e^-1 e with e = y - H z_s and Q_e = R - H P_s H^T, the test of a
+// bias in that observation alone (Baarda 1968; Teunissen 2000 §4.5); for one left out, the
+// same test of its prediction by the rest, with R + H P_s H^T (the two are equal for the same
+// data). chi^2 with the observation's dimension when it is right; nullopt when the data do not
+// check it (Q_e near zero: it alone fixes a state).
+std::optional<double> outlier_statistic(const Node &n, const Observation &o, const DgpsFactors &r);
+
+// Data snooping on the smoothed residuals (Baarda 1968; Teunissen 2000 §4.5), the outlier
+// test of the whole batch rather than of the forward filter's innovations: a filter that
+// rejects an epoch predicts the next one worse, rejects that too and, after an outage, may
+// never accept a fix again, while the smoothed residual e = y - H z_s of an epoch is judged
+// with all the data. Each observation's outlier_statistic is compared with crit_by_dim[dim]:
+// of the used ones above, the largest within each window_us is marked rejected (an outlier
+// pulls its neighbours' residuals too); a rejected one below is taken back. Returns how many
+// changed; the caller filters and smooths again.
+int reject_outliers(std::vector<Node> &nodes, const DgpsFactors &r, const std::array<double, 7> &crit_by_dim,
+                    int64_t window_us);
+
+// The median of the used DGPS epochs' outlier_statistic over the median of its chi^2
+// distribution, at least 1: how much a noise model that is too tight (the settings' before the
+// noise model is estimated) inflates every test, so that a gross error can be told from the
+// rest by its test over this scale (the median is not moved by a few blunders; Huber 1981
+// §5.1, the MAD's principle).
+double robust_test_scale(const std::vector<Node> &nodes, const DgpsFactors &r);
 
 // The Rauch-Tung-Striebel recursion back over the filtered nodes (Groves eq. 3.71-3.73).
 void smooth_nodes(std::vector<Node> &nodes);

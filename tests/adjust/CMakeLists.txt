@@ -25,3 +25,6 @@ target_link_libraries(adjust_euler_std_test PRIVATE geotraj_adjust)
 
 geotraj_test(adjust_rest_rates_test rest_rates_test.cpp)
 target_link_libraries(adjust_rest_rates_test PRIVATE geotraj_adjust)
+
+geotraj_test(adjust_lever_arm_check_test lever_arm_check_test.cpp)
+target_link_libraries(adjust_lever_arm_check_test PRIVATE geotraj_test_scenario)

@@ -346,15 +346,26 @@ TEST_F(ShortFlight, NotConvergedIsSaid) {
 
 // A known IMU-GNSS timing offset: fixes tagged 40 ms late put the trajectory 2.8 m along track
 // at 70 m/s (the smoother follows a slowly changing offset: it cannot tell it from IMU drift);
-// gnss_time_offset_ms = -40 gives back the solution of the right times.
+// gnss_time_offset_ms = -40 gives back the solution of the right times. The lever arm is held
+// (check_lever_arm off): at a steady speed the late fixes look like an antenna 2.8 m ahead,
+// which the lever arm's test sees and takes up (checked below), so the offset itself is seen
+// only with the lever arm held.
 TEST_F(ShortFlight, KnownGnssTimeOffsetIsApplied) {
-    const adjust::AdjustConfig fixed = config();
+    adjust::AdjustConfig fixed = config();
+    fixed.check_lever_arm = false;
     const adjust::AdjustResult right = adjust::run_adjustment(flight_->input(), fixed);
     adjust::AdjustInput late = flight_->input();
     for (auto &f : late.dgps) {
         f.utime += 40'000;
     }
     const adjust::AdjustResult wrong = adjust::run_adjustment(late, fixed);
+    adjust::AdjustConfig checked = fixed;
+    checked.check_lever_arm = true;
+    const adjust::AdjustResult flagged = adjust::run_adjustment(late, checked);
+    std::printf("40 ms late, lever arm checked: the solution's lever arm %.3f %.3f %.3f m\n", flagged.lever_arm_m.x(),
+                flagged.lever_arm_m.y(), flagged.lever_arm_m.z());
+    EXPECT_TRUE(contains(flagged.summary.message, "the data reject the lever arm set")) << flagged.summary.message;
+    EXPECT_NEAR(flagged.lever_arm_m.x(), -0.040 * 70.0, 0.5); // 2.8 m behind
     adjust::AdjustConfig cfg = fixed;
     adjust::apply_setting(cfg, "gnss_time_offset_ms", "-40");
     adjust::validate(cfg);

@@ -34,7 +34,9 @@ const std::string kWalk = std::string(GEOTRAJ_SHARED_DATA) + "/real/rtk-walk-082
 // ~600 deg/h gyro bias and the 1.2 % excess of |f|, 10-s arcs (a hand-held MEMS), no outlier
 // rejection (the float fixes' heights sit 0.22 m low with the fixes' 1 cm std: the w-test would
 // cycle through them), no DGPS velocities (NAV-PVT's lag its positions by 0.13 s; gnss.txt has
-// none); the lever arm of the README. The noise model fixed: a KF-GINS GNSS text file has no
+// none); the lever arm of the README, held (its test moves it, in the two runs by amounts a few
+// mm apart that the comparison of their heights below would take for the inputs'; the test is
+// third_party_flights_test.cpp's). The noise model fixed: a KF-GINS GNSS text file has no
 // fix quality (its fixes count as fixed) while the .pos file marks 187 float epochs, whose std
 // factors an estimated noise model holds apart from the fixed fixes' (noise_model.hpp).
 const char *kEngine = "sensor_errors: bias\n"
@@ -49,7 +51,8 @@ const char *kEngine = "sensor_errors: bias\n"
                       "accel_bias_prior_mgal: 20000\n"
                       "max_rejection_rounds: 0\n"
                       "use_dgps_velocity: false\n"
-                      "lever_arm_m: [0, -0.05, 0]\n";
+                      "lever_arm_m: [0, -0.05, 0]\n"
+                      "check_lever_arm: false\n";
 
 struct Epoch {
     int64_t utime = 0;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -155,10 +156,16 @@ TEST(ThirdPartyFlights, MemsGroundStartWithDefaults) {
 }
 
 // The real walk: the RTK fixes of 408665-408675, 408692-408702 and 408719-408729 s withheld
-// (README "Reference scores"), the trajectory's antenna (lever arm 0, -0.05, 0 m) scored against
-// them. The smoother the README quotes reaches 0.066 m horizontal RMS.
-TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
-    const test::TempDir dir;
+// (README "Reference scores"), the trajectory's antenna scored against them. The README gives
+// the lever arm 0, -0.05, 0 m with an ambiguous sign; the solution is given that one and scored
+// at the antenna of the lever arm it reports. The smoother the README quotes (at -0.05)
+// reaches 0.066 m horizontal RMS, 0.075 m vertical.
+struct WalkScore {
+    nlohmann::json summary;
+    double horizontal_rms_m = 0.0, horizontal_max_m = 0.0, vertical_rms_m = 0.0;
+};
+
+WalkScore score_walk(const test::TempDir &dir, const std::string &settings, const char *label) {
     const std::string imu = unpack(dir, kWalk + "imu.txt.gz", "imu.txt");
     const std::string all = unpack(dir, kWalk + "gnss.txt.gz", "gnss_all.txt");
     auto withheld = [](double sow) {
@@ -183,12 +190,18 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
             }
         }
     }
-    ASSERT_EQ(kept_out.size(), 120u);
+    EXPECT_EQ(kept_out.size(), 120u);
     const std::string csv = dir.file("walk.csv");
-    const nlohmann::json j = adjust_json(dir, "--imu " + imu + " --gnss " + dir.file("gnss.txt") +
-                                                  " --gps-week 2381 --set lever_arm_m=0,-0.05,0 --out " + csv);
-    ASSERT_FALSE(j.empty());
-    std::printf("real walk, defaults: converged %d, sigma0 %.3f, %d of %d fixes rejected, preset '%s', %.1f s\n",
+    WalkScore score;
+    const nlohmann::json j =
+        adjust_json(dir, "--imu " + imu + " --gnss " + dir.file("gnss.txt") +
+                             " --gps-week 2381 --set lever_arm_m=0,-0.05,0 " + settings + " --out " + csv);
+    if (j.empty()) {
+        ADD_FAILURE() << "no solution";
+        return score;
+    }
+    score.summary = j;
+    std::printf("real walk, %s: converged %d, sigma0 %.3f, %d of %d fixes rejected, preset '%s', %.1f s\n", label,
                 j.at("converged").get<bool>(), j.at("sigma0").get<double>(), j.at("dgps").at("rejected").get<int>(),
                 j.at("dgps").at("epochs").get<int>(), j.at("noise_model").at("imu_grade").get<std::string>().c_str(),
                 j.at("time_s").at("processing").get<double>());
@@ -213,9 +226,21 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
             rows.push_back({v[2], v[3] * kDeg, v[4] * kDeg, v[5], v[9] * kDeg, v[10] * kDeg, v[11] * kDeg});
         }
     }
-    ASSERT_GT(rows.size(), 10000u);
-    const Eigen::Vector3d lever(0.0, -0.05, 0.0);
-    double sum_h = 0.0, max_h = 0.0, sum_v = 0.0;
+    if (rows.size() < 10000u) {
+        ADD_FAILURE() << rows.size() << " trajectory rows";
+        return score;
+    }
+    // the antenna where the solution puts it: the lever arm it reports
+    const auto &l = j.at("lever_arm_m");
+    const Eigen::Vector3d lever(l.at(0).get<double>(), l.at(1).get<double>(), l.at(2).get<double>());
+    std::printf("  lever arm given 0 -0.05 0 m, the solution's %.3f %.3f %.3f m", lever.x(), lever.y(), lever.z());
+    for (const auto &p : j.at("parameters")) {
+        if (p.at("name").get<std::string>().rfind("lever_arm_", 0) == 0) {
+            std::printf(", %s +- %.3f", p.at("name").get<std::string>().c_str(), p.at("std").get<double>());
+        }
+    }
+    std::printf("\n");
+    double sum_h = 0.0, sum_v = 0.0;
     std::size_t k = 0;
     for (const Fix &f : kept_out) {
         while (k + 2 < rows.size() && rows[k + 1].sow <= f.sow) {
@@ -234,18 +259,30 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
         const double de = (f.lon_deg * kDeg - lon) * (r.N_m + h) * std::cos(lat) - l_n.y();
         const double dd = (h - f.h_m) - l_n.z();
         sum_h += dn * dn + de * de;
-        max_h = std::max(max_h, std::hypot(dn, de));
+        score.horizontal_max_m = std::max(score.horizontal_max_m, std::hypot(dn, de));
         sum_v += dd * dd;
     }
     const double n = static_cast<double>(kept_out.size());
-    const double rms_h = std::sqrt(sum_h / n);
+    score.horizontal_rms_m = std::sqrt(sum_h / n);
+    score.vertical_rms_m = std::sqrt(sum_v / n);
     std::printf("  withheld fixes: horizontal RMS %.3f m (max %.3f m), vertical RMS %.3f m; the README's smoother "
                 "0.066 m (max 0.136 m), 0.075 m\n",
-                rms_h, max_h, std::sqrt(sum_v / n));
+                score.horizontal_rms_m, score.horizontal_max_m, score.vertical_rms_m);
+    return score;
+}
+
+TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
+    const test::TempDir dir;
+    const WalkScore s = score_walk(dir, "", "defaults");
+    ASSERT_FALSE(s.summary.empty());
+    const nlohmann::json &j = s.summary;
     EXPECT_TRUE(j.at("converged").get<bool>());
     EXPECT_LE(j.at("dgps").at("rejected").get<int>(), 0.02 * j.at("dgps").at("epochs").get<int>());
-    // (issue 14 asks 0.10 m, not reached: the bound guards what the defaults reach, 0.17 m)
-    EXPECT_LE(rms_h, 0.19);
+    EXPECT_LE(s.horizontal_rms_m, 0.10); // issue 14
+    EXPECT_LE(s.vertical_rms_m, 0.075);  // the README's smoother
+    // the data reject the README's lever arm (its y sign is ambiguous): the solution says so
+    EXPECT_TRUE(j.at("lever_arm_estimated").get<bool>());
+    EXPECT_NE(j.at("message").get<std::string>().find("the data reject the lever arm set"), std::string::npos);
     // Static periods (README): the device at rest 408757-408770; held by hand while standing
     // 408644-408651 (the GNSS speed is zero, the IMU shows the hand): found and not found.
     const auto spans = static_spans_sow(j);
@@ -257,6 +294,24 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
     };
     EXPECT_TRUE(covered(408758.0, 408769.0));
     EXPECT_FALSE(touched(408645.0, 408650.0));
+}
+
+// The walk with the noise figures of its data sheet as its author used them (README: ARW 0.23
+// deg/rt-h and VRW 0.041 m/s/rt-h times 4, bias instabilities of a MEMS), the model fixed, the
+// fixes' std scaled by the sigma0 of 2.1 a first run shows, and the lever arm held as given.
+// The filter's own innovation test rejected a fix after the first withheld window, then
+// every fix after it (the prediction over 12 s is off by more than its std once one more is
+// missing): 314 of 411, and 11 m off in the windows. The smoothed residuals' test keeps them.
+TEST(ThirdPartyFlights, RealWalkWithTheDataSheetNoiseFigures) {
+    const test::TempDir dir;
+    const WalkScore s = score_walk(dir,
+                                   "--set noise_model=fixed --set arw_deg_per_sqrt_h=0.9 --set vrw_mps_per_sqrt_h=0.16 "
+                                   "--set gyro_bias_instability_deg_per_h=10 --set accel_bias_instability_mgal=1000 "
+                                   "--set dgps_std_scale=2.1 --set check_lever_arm=false",
+                                   "data-sheet noise, fixed");
+    ASSERT_FALSE(s.summary.empty());
+    EXPECT_LE(s.summary.at("dgps").at("rejected").get<int>(), 0.02 * s.summary.at("dgps").at("epochs").get<int>());
+    EXPECT_LE(s.horizontal_rms_m, 0.066); // the README's smoother, which has the same noise figures
 }
 
 } // namespace
