@@ -671,30 +671,26 @@ LeverArmStep lever_arm_step(const LeverArmRegression &reg, const Eigen::Vector3d
     const double w = 1.0 / (config.lever_arm_prior_m * config.lever_arm_prior_m);
     const Eigen::Matrix3d N = reg.information + w * Eigen::Matrix3d::Identity();
     const Eigen::Vector3d g = reg.normal - w * (l - config.lever_arm_m);
-    // the free components' N_FF^-1 (zero rows and columns elsewhere)
+    // the free components' N_FF^-1 (zero rows and columns elsewhere): N with the held rows and
+    // columns replaced by those of the identity inverts to N_FF^-1 in the free block
     auto free_inverse = [&N](const std::array<bool, 3> &f) {
-        std::vector<int> idx;
+        auto held = [&f](int i) { return !f[static_cast<std::size_t>(i)]; };
+        Eigen::Matrix3d N_f = N;
         for (int i = 0; i < 3; ++i) {
-            if (f[static_cast<std::size_t>(i)]) {
-                idx.push_back(i);
+            if (held(i)) {
+                N_f.row(i).setZero();
+                N_f.col(i).setZero();
+                N_f(i, i) = 1.0;
             }
         }
-        const auto k = static_cast<Eigen::Index>(idx.size());
-        Eigen::MatrixXd N_ff(k, k);
-        for (Eigen::Index a = 0; a < k; ++a) {
-            for (Eigen::Index c = 0; c < k; ++c) {
-                N_ff(a, c) = N(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(c)]);
+        Eigen::Matrix3d inv = N_f.ldlt().solve(Eigen::Matrix3d::Identity());
+        for (int i = 0; i < 3; ++i) {
+            if (held(i)) {
+                inv.row(i).setZero();
+                inv.col(i).setZero();
             }
         }
-        const Eigen::MatrixXd inv =
-            k > 0 ? Eigen::MatrixXd(N_ff.ldlt().solve(Eigen::MatrixXd::Identity(k, k))) : Eigen::MatrixXd();
-        Eigen::Matrix3d out = Eigen::Matrix3d::Zero();
-        for (Eigen::Index a = 0; a < k; ++a) {
-            for (Eigen::Index c = 0; c < k; ++c) {
-                out(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(c)]) = inv(a, c);
-            }
-        }
-        return out;
+        return inv;
     };
     if (config.estimate_lever_arm) {
         free = {true, true, true};
@@ -758,7 +754,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     // The lever arm: estimated when the settings say so (then also by the least-squares stage),
     // or tested against the data and moved once they reject the settings' value (check_lever_arm)
     const bool lever_free = config.estimate_lever_arm || config.check_lever_arm;
-    bool lever_moved = false, noise_again = false;
+    bool noise_again = false;
     std::array<bool, 3> lever_axes{}; // the components estimated (lever_arm_step)
     int extra_noise_estimates = kExtraNoiseEstimates;
     LeverArmRegression lever;
@@ -827,26 +823,43 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         fs.prior_P = prior_std(config, held).cwiseQuotient(u).cwiseAbs2().asDiagonal();
         fs.q = model.q;
         fs.r = model.r;
+        auto run = [&] {
+            if (lever_free) {
+                filter_nodes(nodes, fs, lever);
+            } else {
+                filter_nodes(nodes, fs);
+            }
+            smooth_nodes(nodes);
+        };
+        // Rounds of data snooping on the smoothed residuals (reject_outliers) at the critical
+        // values crit() gives, each followed by a run without what it rejected; the changes.
+        auto rejection_rounds = [&](const auto &crit) {
+            int changes = 0;
+            for (int round = 0; round < config.max_rejection_rounds; ++round) {
+                const int n = reject_outliers(nodes, fs.r, crit(), kOutlierWindowUs);
+                if (n == 0) {
+                    break;
+                }
+                changes += n;
+                run();
+            }
+            return changes;
+        };
         if (pass == 1 && config.max_rejection_rounds > 0) {
             // Gross errors out before the noise model is fitted (a blunder of metres among
             // centimetre fixes would be taken for noise and hide itself): the smoothed residuals'
             // test at kGrossErrorAlpha over the scale the median test shows, since the settings'
             // noise model may be far too tight for the IMU. Whatever fits once the nominal is
             // close comes back (reject_outliers).
-            filter_nodes(nodes, fs);
-            smooth_nodes(nodes);
-            for (int round = 0; round < config.max_rejection_rounds; ++round) {
+            run();
+            rejection_rounds([&] {
                 const double scale = robust_test_scale(nodes, fs.r);
                 std::array<double, 7> gross{};
                 for (std::size_t d = 1; d < gross.size(); ++d) {
                     gross[d] = scale * chi2_quantile(1.0 - kGrossErrorAlpha, static_cast<double>(d));
                 }
-                if (reject_outliers(nodes, fs.r, gross, kOutlierWindowUs) == 0) {
-                    break;
-                }
-                filter_nodes(nodes, fs);
-                smooth_nodes(nodes);
-            }
+                return gross;
+            });
             record_exclusions();
         }
         if (config.noise_model == NoiseModelMode::Estimate &&
@@ -873,31 +886,13 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         }
         fs.q = model.q;
         fs.r = model.r;
-        auto run = [&] {
-            if (lever_free) {
-                filter_nodes(nodes, fs, lever);
-            } else {
-                filter_nodes(nodes, fs);
-            }
-            smooth_nodes(nodes);
-        };
         run();
         r.relinearizations = pass;
         Estimate next = est;
         r.largest_correction = relinearize(nodes, arc_start, setup.layout, sensor_errors, 1.0, next);
         // The epochs are tested once the nominal is close (while it is more than its std away,
-        // the residuals measure the linearization, not blunders): rounds of data snooping on
-        // the smoothed residuals, each followed by a run without what it rejected.
-        int changes = 0;
-        for (int round = 0; r.largest_correction < 1.0 && round < config.max_rejection_rounds; ++round) {
-            const int n = reject_outliers(nodes, fs.r, crit_by_dim, kOutlierWindowUs);
-            if (n == 0) {
-                break;
-            }
-            changes += n;
-            run();
-        }
-        if (changes > 0) {
+        // the residuals measure the linearization, not blunders).
+        if (r.largest_correction < 1.0 && rejection_rounds([&] { return crit_by_dim; }) > 0) {
             // the noise model was fitted with these outliers in (they inflate the DGPS factors);
             // the few a right model rejects at outlier_alpha do not move it
             const std::size_t changed = record_exclusions();
@@ -935,7 +930,6 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 r.lever_arm_std = lever_arm_step(lever, next.lever_arm_b, config, lever_axes).std;
                 // the noise model was fitted to residuals the wrong lever arm shaped
                 noise_again = noise_again || ls.largest_ratio > 1.0;
-                lever_moved = true;
             }
         }
         bool model_changed = false;
@@ -952,7 +946,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     }
     r.noise = model;
     r.lever_arm_b = est.lever_arm_b;
-    r.lever_arm_moved = lever_moved;
+    r.lever_arm_moved = lever_axes[0] || lever_axes[1] || lever_axes[2];
     if (sensor_errors >= 12) {
         // the nominal est is the last run's; its smoothed correction is below 0.1 std
         const ErrorVector err = nodes.front().z_s.cwiseProduct(u);
@@ -980,13 +974,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             const int d = o.dim;
             const Eigen::MatrixXd H = o.H.topRows(d);
             const Eigen::VectorXd e = o.y.head(d) - H * n.z_s; // observed minus smoothed
-            Eigen::MatrixXd Q = H * n.P_s * H.transpose();
-            if (!o.rejected) {
-                Q = -Q;
-            }
-            for (int i = 0; i < d; ++i) {
-                Q(i, i) += o.var[i] * model.r[static_cast<std::size_t>(variance_group(o, i))];
-            }
+            const Eigen::MatrixXd Q = residual_covariance(n, o, model.r);
             DgpsResidual res;
             res.utime = setup.input.dgps[o.dgps].utime;
             res.v_ned_m = -e.head<3>();

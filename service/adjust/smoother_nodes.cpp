@@ -131,19 +131,24 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs, LeverArm
     return filter(nodes, fs, &lever_arm);
 }
 
-std::optional<double> outlier_statistic(const Node &n, const Observation &o, const DgpsFactors &r) {
-    const int d = o.dim;
-    const Eigen::MatrixXd H = o.H.topRows(d);
+Eigen::MatrixXd residual_covariance(const Node &n, const Observation &o, const DgpsFactors &r) {
+    const Eigen::MatrixXd H = o.H.topRows(o.dim);
     // used: Q_e = R - H P_s H^T, the covariance of the smoothed residual (Koch 1999 eq. 3.101);
     // left out: R + H P_s H^T, that of its prediction by the rest
     Eigen::MatrixXd Q = H * n.P_s * H.transpose();
     if (!o.rejected) {
         Q = -Q;
     }
-    for (int i = 0; i < d; ++i) {
-        const double var = o.var[i] * r[static_cast<std::size_t>(variance_group(o, i))];
-        Q(i, i) += var;
-        if (Q(i, i) <= 1e-4 * var) {
+    for (int i = 0; i < o.dim; ++i) {
+        Q(i, i) += o.var[i] * r[static_cast<std::size_t>(variance_group(o, i))];
+    }
+    return Q;
+}
+
+std::optional<double> outlier_statistic(const Node &n, const Observation &o, const DgpsFactors &r) {
+    const Eigen::MatrixXd Q = residual_covariance(n, o, r);
+    for (int i = 0; i < o.dim; ++i) {
+        if (Q(i, i) <= 1e-4 * o.var[i] * r[static_cast<std::size_t>(variance_group(o, i))]) {
             return std::nullopt; // a component the data cannot check (redundancy number ~0)
         }
     }
@@ -151,7 +156,7 @@ std::optional<double> outlier_statistic(const Node &n, const Observation &o, con
     if (llt.info() != Eigen::Success) {
         return std::nullopt;
     }
-    const Eigen::VectorXd e = o.y.head(d) - H * n.z_s;
+    const Eigen::VectorXd e = o.y.head(o.dim) - o.H.topRows(o.dim) * n.z_s;
     return e.dot(llt.solve(e));
 }
 

@@ -135,12 +135,16 @@ struct LeverArmRegression {
 };
 double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings, LeverArmRegression &lever_arm);
 
+// The covariance of observation o's residual e = y - H z_s at smoothed node n (after
+// smooth_nodes), with the group factors r: R - H P_s H^T when o is used, R + H P_s H^T (that of
+// its prediction by the rest) when it is left out.
+Eigen::MatrixXd residual_covariance(const Node &n, const Observation &o, const DgpsFactors &r);
+
 // The outlier test statistic of observation o at smoothed node n (after smooth_nodes): for a
-// used observation T = e^T Q_e^-1 e with e = y - H z_s and Q_e = R - H P_s H^T, the test of a
-// bias in that observation alone (Baarda 1968; Teunissen 2000 §4.5); for one left out, the
-// same test of its prediction by the rest, with R + H P_s H^T (the two are equal for the same
-// data). chi^2 with the observation's dimension when it is right; nullopt when the data do not
-// check it (Q_e near zero: it alone fixes a state).
+// used observation T = e^T Q_e^-1 e with Q_e its residual_covariance, the test of a bias in
+// that observation alone (Baarda 1968; Teunissen 2000 §4.5); for one left out, the same test of
+// its prediction by the rest (the two are equal for the same data). chi^2 with the observation's dimension when it is
+// right; nullopt when the data do not check it (Q_e near zero: it alone fixes a state).
 std::optional<double> outlier_statistic(const Node &n, const Observation &o, const DgpsFactors &r);
 
 // Data snooping on the smoothed residuals (Baarda 1968; Teunissen 2000 §4.5), the outlier
