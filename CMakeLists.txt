@@ -16,6 +16,29 @@ if("$ENV{CI}" STREQUAL "true")
     list(APPEND GEOTRAJ_WARNINGS -Werror)
 endif()
 
+# The instruction set: x86-64-v3 (AVX2, FMA) when the compiler takes it and the build machine
+# runs its code, for the engine's small dense matrix products (the smoother's 24-state filter
+# and its noise-model steps; tests/bench/kf_gins_bench.cpp prints the time). The service is
+# built where it runs (deploy/install-deps.sh, deploy/demo.sh); GEOTRAJ_X86_64_V3=OFF builds
+# for the SSE2 baseline, for binaries that go to other machines.
+option(GEOTRAJ_X86_64_V3 "Build for x86-64-v3 (AVX2, FMA) when the build machine runs it" ON)
+if(GEOTRAJ_X86_64_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+    check_cxx_source_runs([[
+#include <immintrin.h>
+int main() {
+    volatile double x = 1.0;
+    __m256d a = _mm256_set1_pd(x);
+    a = _mm256_fmadd_pd(a, a, a);
+    return _mm256_cvtsd_f64(a) == 2.0 ? 0 : 1;
+}]] GEOTRAJ_RUNS_X86_64_V3)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(GEOTRAJ_RUNS_X86_64_V3)
+        add_compile_options(-march=x86-64-v3)
+    endif()
+endif()
+
 # Every project target calls this; third-party headers are included as SYSTEM. Nothing is
 # compiled before the layer check (below) has passed.
 function(geotraj_target_settings target)

@@ -482,11 +482,13 @@ EpochTest epoch_test(const ObservationRow &row, const Eigen::MatrixXd &joint, bo
     Q.diagonal() += row.w.head(d).cwiseInverse();
     const Eigen::VectorXd v = -row.l.head(d);
     EpochTest t;
+    double w_squared = 0.0; // the T of uncorrelated components, where Q is not positive definite
     for (int i = 0; i < d; ++i) {
         t.w[i] = Q(i, i) > 0.0 ? v[i] / std::sqrt(Q(i, i)) : 0.0;
+        w_squared += t.w[i] * t.w[i];
     }
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(Q);
-    t.T = ldlt.info() == Eigen::Success && ldlt.isPositive() ? v.dot(ldlt.solve(v)) : t.w.head(d).squaredNorm();
+    t.T = ldlt.info() == Eigen::Success && ldlt.isPositive() ? v.dot(ldlt.solve(v)) : w_squared;
     return t;
 }
 
@@ -756,9 +758,14 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
     est = std::move(best.est);
     Linearized lin = std::move(best.lin);
     IterationResult it = best.it;
-    // Outlier test per DGPS epoch: T ~ chi^2(dim) at significance outlier_alpha.
-    const double t_crit3 = chi2_quantile(1.0 - config.outlier_alpha, 3.0);
-    const double t_crit6 = chi2_quantile(1.0 - config.outlier_alpha, 6.0);
+    // Outlier test per DGPS epoch: T ~ chi^2(dim) at significance outlier_alpha. With the
+    // smoother the epochs are tested on its smoothed residuals, whose covariance has the IMU
+    // noise in it (smoother.hpp), and this stage only takes out the gross errors that would
+    // pull the nominal the smoother starts from.
+    const double alpha = config.smoother ? kGrossErrorAlpha : config.outlier_alpha;
+    const double t_crit3 = chi2_quantile(1.0 - alpha, 3.0);
+    const double t_crit6 = chi2_quantile(1.0 - alpha, 6.0);
+    const double t_median3 = chi2_quantile(0.5, 3.0), t_median6 = chi2_quantile(0.5, 6.0);
     const double mask_s = config.arc_length_s > 0.0 ? std::min(config.arc_length_s, 10.0) : 10.0;
     NormalSystem::Covariance cov;
     std::vector<EpochTest> tests(in.dgps.size());
@@ -777,12 +784,25 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
             std::size_t j;
         };
         std::vector<Candidate> cand, back;
+        std::vector<double> to_median; // of the included epochs: T over its chi^2 median
         for (int k = 0; k < layout.arcs; ++k) {
             const Eigen::MatrixXd joint = cov.joint(k);
             for (const ObservationRow &row : lin.arcs[static_cast<std::size_t>(k)].rows) {
+                tests[row.dgps_index] = epoch_test(row, joint, !adj.rejected()[row.dgps_index]);
+                if (!adj.rejected()[row.dgps_index]) {
+                    to_median.push_back(tests[row.dgps_index].T / (row.dim == 3 ? t_median3 : t_median6));
+                }
+            }
+        }
+        // Tested over the scale the median test shows: with a noise model too tight for the
+        // IMU (the settings' before the smoother has estimated one) every epoch's test is
+        // inflated alike, and the test at face value would reject the largest misfits of the
+        // model, round after round, until the iterations ran out.
+        const double scale = median_test_scale(std::move(to_median));
+        for (const auto &a : lin.arcs) {
+            for (const ObservationRow &row : a.rows) {
                 const bool included = !adj.rejected()[row.dgps_index];
-                tests[row.dgps_index] = epoch_test(row, joint, included);
-                const double ratio = tests[row.dgps_index].T / (row.dim == 3 ? t_crit3 : t_crit6);
+                const double ratio = tests[row.dgps_index].T / (scale * (row.dim == 3 ? t_crit3 : t_crit6));
                 if (included && ratio > 1.0) {
                     cand.push_back({ratio, row.dgps_index});
                 } else if (!included && ratio < 1.0) {
@@ -824,7 +844,8 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
             }
             ++sum.rejection_rounds;
             adj.log("rejection round " + std::to_string(sum.rejection_rounds) + ": " + std::to_string(taken.size()) +
-                    " DGPS epochs rejected (T > chi2 quantile " + std::to_string(t_crit3) + ")");
+                    " DGPS epochs rejected (T > " + std::to_string(scale) + " x chi2 quantile " +
+                    std::to_string(t_crit3) + ")");
         }
         adj.reassemble(est, lin);
         if (rejection_iterations >= config.max_iterations) {

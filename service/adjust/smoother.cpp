@@ -27,8 +27,6 @@ namespace {
 // An outlier pulls the smoothed residuals of its neighbours too: of the epochs above the
 // test, one per this window is rejected in a round (reject_outliers).
 constexpr int64_t kOutlierWindowUs = 1'000'000;
-// Before the noise model is estimated, only errors this improbable are rejected.
-constexpr double kGrossErrorAlpha = 1e-7;
 // The nominal is moved to the smoothed solution and the smoother run again while a correction
 // exceeds this fraction of its std, at most this many times in all.
 constexpr double kRelinearizeBelow = 0.1;
@@ -572,7 +570,7 @@ struct OutputWriter {
             const Step &st = steps[i];
             const ErrorMatrix Q = combined_noise(st.Q, st.Q_fixed, q);
             z[i + 1] = st.Phi * z[i];
-            P[i + 1] = symmetric(st.Phi * P[i] * st.Phi.transpose() + Q);
+            P[i + 1] = propagated_covariance(st.Phi, P[i]) + Q;
             t[i + 1] = st.end_utime;
         }
         zs[m] = to.z_s;
@@ -580,7 +578,7 @@ struct OutputWriter {
         for (std::size_t i = m; i-- > 0;) {
             // P[i + 1] is the prediction at the node before its update (to.P_p) for i + 1 = m
             const Eigen::LDLT<ErrorMatrix> ldlt(P[i + 1]);
-            const ErrorMatrix G = ldlt.solve(steps[i].Phi * P[i]).transpose();
+            const ErrorMatrix G = ldlt.solve(transition_product(steps[i].Phi, P[i])).transpose();
             zs[i] = z[i] + G * (zs[i + 1] - z[i + 1]);
             Ps[i] = symmetric(P[i] + G * (Ps[i + 1] - P[i + 1]) * G.transpose());
         }

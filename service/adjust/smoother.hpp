@@ -81,6 +81,11 @@
 
 namespace geotraj::adjust {
 
+// Before the noise model is estimated (and in the least-squares stage that gives the smoother
+// its nominal), only errors this improbable are rejected, each test over the median test's
+// scale (median_test_scale in statistics.hpp).
+constexpr double kGrossErrorAlpha = 1e-7;
+
 struct SmootherSetup {
     const PreparedInput &input;
     const AdjustConfig &config;

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <optional>
+#include <stdexcept>
+#include <utility>
 
 namespace geotraj::adjust {
 
@@ -54,6 +56,28 @@ ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) {
 
 ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); }
 
+ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
+    constexpr int kMoving = kDrivenStates, kScales = kDgpsErrorStates - kDrivenStates;
+    const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
+    const bool shaped = Phi.block<kMoving, 3>(0, kDgpsErrorStates).isZero(0.0) &&
+                        Phi.block<kScales, kErrorStates>(kMoving, 0) ==
+                            ErrorMatrix::Identity().block<kScales, kErrorStates>(kMoving, 0) &&
+                        Phi.bottomRows<3>() == d * ErrorMatrix::Identity().bottomRows<3>();
+    if (!shaped) {
+        throw std::logic_error("transition_product: a transition not of the error model's shape");
+    }
+    ErrorMatrix out;
+    out.topRows<kMoving>().noalias() = Phi.topLeftCorner<kMoving, kDgpsErrorStates>() * M.topRows<kDgpsErrorStates>();
+    out.middleRows<kScales>(kMoving) = M.middleRows<kScales>(kMoving);
+    out.bottomRows<3>() = d * M.bottomRows<3>();
+    return out;
+}
+
+ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P) {
+    const ErrorMatrix PhiP = transition_product(Phi, P);
+    return symmetric(transition_product(Phi, PhiP.transpose()));
+}
+
 Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s) {
     const double unit = state_units()[kDgpsErrorStates];
     const double h = q[kDgpsHorizontalWalk] * tau_s / 2.0, v = q[kDgpsVerticalWalk] * tau_s / 2.0;
@@ -76,7 +100,7 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
         Node &n = nodes[k];
         if (k > 0) {
             z = n.Phi * z + n.shift;
-            P = symmetric(n.Phi * P * n.Phi.transpose() + process_noise(n, fs.q));
+            P = propagated_covariance(n.Phi, P) + process_noise(n, fs.q);
             if (lever_arm != nullptr) {
                 A = n.Phi * A;
             }
@@ -112,9 +136,10 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
                 lever_arm->normal += SiE.transpose() * nu;
                 A -= K * E;
             }
-            // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T
-            const ErrorMatrix IKH = ErrorMatrix::Identity() - K * H;
-            P = symmetric(IKH * P * IKH.transpose() + K * var.asDiagonal() * K.transpose());
+            // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T, by its low rank: M = (I - K H) P
+            // = P - K (P H^T)^T, then M (I - K H)^T = M - (M H^T) K^T
+            const ErrorMatrix M = P - K * PHt.transpose();
+            P = symmetric(M - (M * H.transpose()) * K.transpose() + K * var.asDiagonal() * K.transpose());
         }
         n.z_f = z;
         n.P_f = P;
@@ -172,12 +197,7 @@ double robust_test_scale(const std::vector<Node> &nodes, const DgpsFactors &r) {
             }
         }
     }
-    if (ratios.empty()) {
-        return 1.0;
-    }
-    const auto mid = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
-    std::nth_element(ratios.begin(), mid, ratios.end());
-    return std::max(1.0, *mid);
+    return median_test_scale(std::move(ratios));
 }
 
 int reject_outliers(std::vector<Node> &nodes, const DgpsFactors &r, const std::array<double, 7> &crit_by_dim,
@@ -228,7 +248,7 @@ void smooth_nodes(std::vector<Node> &nodes) {
         const Node &next = nodes[k + 1];
         const Eigen::LDLT<ErrorMatrix> ldlt(next.P_p);
         // G = P_f(k) Phi^T P_p(k+1)^-1, from G^T = P_p(k+1)^-1 Phi P_f(k)
-        const ErrorMatrix G = ldlt.solve(next.Phi * n.P_f).transpose();
+        const ErrorMatrix G = ldlt.solve(transition_product(next.Phi, n.P_f)).transpose();
         n.z_s = n.z_f + G * (next.z_s - next.z_p);
         n.P_s = symmetric(n.P_f + G * (next.P_s - next.P_p) * G.transpose());
     }

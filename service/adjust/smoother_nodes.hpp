@@ -101,6 +101,16 @@ ErrorMatrix process_noise(const Node &n, const NoiseDensities &q);
 
 ErrorMatrix symmetric(const ErrorMatrix &P);
 
+// Phi M for a transition of the nodes' shape (NodeBuilder::step in smoother.cpp): the
+// navigation states and biases (the first kDrivenStates) move with everything before the DGPS
+// errors, the scale factors stay, the DGPS errors only decay,
+//   Phi = [A B 0; 0 I 0; 0 0 d I],
+// so that only the first kDrivenStates rows are a product (the rest are M's rows, the last
+// three times d). Throws std::logic_error when Phi is not of that shape.
+ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M);
+// Phi P Phi^T by the same blocks (= (Phi (Phi P)^T)^T), symmetrized.
+ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P);
+
 struct FilterSettings {
     ErrorVector prior_z = ErrorVector::Zero();     // at the first node
     ErrorMatrix prior_P = ErrorMatrix::Identity(); // its DGPS-error block is set from q (dgps_prior)

@@ -1,5 +1,6 @@
 #include "service/adjust/statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -31,6 +32,15 @@ double chi2_quantile(double p, double dof) {
     const double a = 2.0 / (9.0 * dof);
     const double c = 1.0 - a + z * std::sqrt(a);
     return dof * c * c * c;
+}
+
+double median_test_scale(std::vector<double> ratios) {
+    if (ratios.empty()) {
+        return 1.0;
+    }
+    const auto mid = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+    std::nth_element(ratios.begin(), mid, ratios.end());
+    return std::max(1.0, *mid);
 }
 
 } // namespace geotraj::adjust
