@@ -1,0 +1,70 @@
+// The smoother's products with a node transition by its blocks (transition_product,
+// propagated_covariance in smoother_nodes.hpp) against the dense products, on transitions of
+// the error model itself over a turning, climbing step and over a second of them; and the
+// refusal of a transition of another shape, which the block product would get wrong.
+#include "service/adjust/error_dynamics.hpp"
+#include "service/adjust/smoother_nodes.hpp"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+namespace {
+
+using namespace geotraj::adjust;
+
+// One 0.1-s step of the error model in a banked, climbing turn at 45 deg latitude.
+ErrorMatrix model_step() {
+    NominalStep s;
+    s.h_s = 0.1;
+    s.C_bn = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()) *
+              Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
+                 .toRotationMatrix();
+    s.f_b = Eigen::Vector3d(0.4, -1.2, -10.1);
+    s.f_n = s.C_bn * s.f_b;
+    s.w_ib_b = Eigen::Vector3d(0.01, -0.02, 0.05);
+    s.w_ie_n = 7.292115e-5 * Eigen::Vector3d(std::cos(M_PI / 4), 0.0, -std::sin(M_PI / 4));
+    s.w_en_n = Eigen::Vector3d(1e-5, -2e-5, 1e-5);
+    return error_transition(s, 60.0).Phi;
+}
+
+ErrorMatrix random_covariance(unsigned seed) {
+    std::mt19937 gen(seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    ErrorMatrix L = ErrorMatrix::Zero();
+    for (int i = 0; i < kErrorStates; ++i) {
+        for (int j = 0; j < kErrorStates; ++j) {
+            L(i, j) = n(gen);
+        }
+    }
+    return L * L.transpose() + ErrorMatrix::Identity();
+}
+
+TEST(TransitionProduct, EqualsTheDenseProductsForTheErrorModel) {
+    const ErrorMatrix step = model_step();
+    ErrorMatrix second = ErrorMatrix::Identity(); // ten steps, as a node interval holds them
+    for (int i = 0; i < 10; ++i) {
+        second = step * second;
+    }
+    for (const ErrorMatrix &Phi : {step, second}) {
+        const ErrorMatrix P = random_covariance(7);
+        const ErrorMatrix dense = Phi * P * Phi.transpose();
+        EXPECT_LE((transition_product(Phi, P) - Phi * P).norm(), 1e-13 * (Phi * P).norm());
+        EXPECT_LE((propagated_covariance(Phi, P) - dense).norm(), 1e-13 * dense.norm());
+        EXPECT_EQ(propagated_covariance(Phi, P), propagated_covariance(Phi, P).transpose());
+    }
+}
+
+TEST(TransitionProduct, RefusesATransitionOfAnotherShape) {
+    const ErrorMatrix P = random_covariance(8);
+    ErrorMatrix scale_drift = model_step(); // a scale factor that moved with a bias
+    scale_drift(kDrivenStates, kSensorErrorStates) = 1e-6;
+    EXPECT_THROW(transition_product(scale_drift, P), std::logic_error);
+    ErrorMatrix dgps_coupled = model_step(); // a DGPS error that drove the position
+    dgps_coupled(0, kDgpsErrorStates) = 0.1;
+    EXPECT_THROW(propagated_covariance(dgps_coupled, P), std::logic_error);
+}
+
+} // namespace
