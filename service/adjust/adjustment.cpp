@@ -544,7 +544,6 @@ std::vector<EstimatedParameter> noise_parameters(const NoiseModel &m, const Nois
 
 namespace {
 
-// The scale factors of the result (parameters and sensor_errors) as the smoother estimated them.
 // The lever arm as the smoother has it, when it estimated or moved it: the parameters list it
 // (lever_arm_x y z, after the sensor errors) with the smoother's std.
 void update_lever_arm(AdjustResult &result, const SmootherResult &sm) {
@@ -562,6 +561,7 @@ void update_lever_arm(AdjustResult &result, const SmootherResult &sm) {
     }
 }
 
+// The scale factors of the result (parameters and sensor_errors) as the smoother estimated them.
 void update_scale_factors(AdjustResult &result, const SmootherResult &sm) {
     const auto names = nav::imu_error_names(nav::ImuErrorSet::BiasScale);
     for (EstimatedParameter &p : result.parameters) {

@@ -756,10 +756,16 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     std::array<bool, 3> lever_axes{}; // the components estimated (lever_arm_step)
     int extra_noise_estimates = kExtraNoiseEstimates;
     LeverArmRegression lever;
-    std::array<double, 7> crit_by_dim{};
-    for (int d = 1; d < 7; ++d) {
-        crit_by_dim[static_cast<std::size_t>(d)] = chi2_quantile(1.0 - config.outlier_alpha, d);
-    }
+    // the chi^2 quantiles of the outlier test and of the gross-error screen, by dimension
+    auto critical_values = [](double alpha) {
+        std::array<double, 7> crit{};
+        for (std::size_t d = 1; d < crit.size(); ++d) {
+            crit[d] = chi2_quantile(1.0 - alpha, static_cast<double>(d));
+        }
+        return crit;
+    };
+    const std::array<double, 7> crit_by_dim = critical_values(config.outlier_alpha);
+    const std::array<double, 7> gross_by_dim = critical_values(kGrossErrorAlpha);
     for (int pass = 1;; ++pass) {
         const SmootherSetup current{setup.input,        setup.config, setup.arcs,
                                     setup.layout,       est,          setup.output_interval_us,
@@ -852,9 +858,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             run();
             rejection_rounds([&] {
                 const double scale = robust_test_scale(nodes, fs.r);
-                std::array<double, 7> gross{};
-                for (std::size_t d = 1; d < gross.size(); ++d) {
-                    gross[d] = scale * chi2_quantile(1.0 - kGrossErrorAlpha, static_cast<double>(d));
+                std::array<double, 7> gross = gross_by_dim;
+                for (double &c : gross) {
+                    c *= scale;
                 }
                 return gross;
             });

@@ -56,26 +56,43 @@ ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) {
 
 ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); }
 
-ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
-    constexpr int kMoving = kDrivenStates, kScales = kDgpsErrorStates - kDrivenStates;
+namespace {
+
+// Throws unless Phi has the nodes' shape (transition_product in smoother_nodes.hpp).
+void require_transition_shape(const ErrorMatrix &Phi) {
+    constexpr int kScales = kDgpsErrorStates - kDrivenStates;
     const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
-    const bool shaped = Phi.block<kMoving, 3>(0, kDgpsErrorStates).isZero(0.0) &&
-                        Phi.block<kScales, kErrorStates>(kMoving, 0) ==
-                            ErrorMatrix::Identity().block<kScales, kErrorStates>(kMoving, 0) &&
+    const bool shaped = Phi.block<kDrivenStates, 3>(0, kDgpsErrorStates).isZero(0.0) &&
+                        Phi.block<kScales, kErrorStates>(kDrivenStates, 0) ==
+                            ErrorMatrix::Identity().block<kScales, kErrorStates>(kDrivenStates, 0) &&
                         Phi.bottomRows<3>() == d * ErrorMatrix::Identity().bottomRows<3>();
     if (!shaped) {
         throw std::logic_error("transition_product: a transition not of the error model's shape");
     }
+}
+
+// Phi M by the blocks of a Phi of the nodes' shape (not checked here).
+ErrorMatrix shaped_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
+    constexpr int kScales = kDgpsErrorStates - kDrivenStates;
     ErrorMatrix out;
-    out.topRows<kMoving>().noalias() = Phi.topLeftCorner<kMoving, kDgpsErrorStates>() * M.topRows<kDgpsErrorStates>();
-    out.middleRows<kScales>(kMoving) = M.middleRows<kScales>(kMoving);
-    out.bottomRows<3>() = d * M.bottomRows<3>();
+    out.topRows<kDrivenStates>().noalias() =
+        Phi.topLeftCorner<kDrivenStates, kDgpsErrorStates>() * M.topRows<kDgpsErrorStates>();
+    out.middleRows<kScales>(kDrivenStates) = M.middleRows<kScales>(kDrivenStates);
+    out.bottomRows<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * M.bottomRows<3>();
     return out;
 }
 
+} // namespace
+
+ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
+    require_transition_shape(Phi);
+    return shaped_product(Phi, M);
+}
+
 ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P) {
-    const ErrorMatrix PhiP = transition_product(Phi, P);
-    return symmetric(transition_product(Phi, PhiP.transpose()));
+    require_transition_shape(Phi);
+    const ErrorMatrix PhiP = shaped_product(Phi, P);
+    return symmetric(shaped_product(Phi, PhiP.transpose()));
 }
 
 Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s) {
