@@ -4,7 +4,7 @@
 #include "service/nav/attitude.hpp"
 #include "service/nav/earth.hpp"
 #include "service/nav/lever_arm.hpp"
-#include "service/nav/mechanization.hpp"
+#include "service/nav/lockstep.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -64,43 +64,40 @@ namespace {
 // 10.. = one per sensor-error parameter; col[c] is the local column (arc block, then
 // shared) that copy c differentiates.
 struct Copies {
-    std::vector<nav::InsState> ins;
-    std::vector<nav::ImuErrors> errors;
+    nav::LockstepCopies ins;
     std::vector<double> step; // perturbation of copy c (unused for 0)
     std::vector<int> col;
 };
 
 Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const UnknownLayout &layout, bool states_only,
-                   bool nominal_only) {
-    Copies c;
+                   bool nominal_only, nav::Scheme scheme) {
     const int n_err = states_only || nominal_only ? 0 : layout.sensor_errors;
     const int n = nominal_only ? 1 : 1 + kArcStates + n_err;
-    c.ins.reserve(static_cast<std::size_t>(n));
-    c.errors.assign(static_cast<std::size_t>(n), errors);
-    c.ins.push_back(nav::ins_start(x0));
-    c.step.push_back(0.0);
-    c.col.push_back(-1);
+    std::vector<nav::NavState> initial{x0};
+    std::vector<nav::ImuErrors> copy_errors(static_cast<std::size_t>(n), errors);
+    std::vector<double> step{0.0};
+    std::vector<int> col{-1};
     for (int j = 0; j < kArcStates && !nominal_only; ++j) {
-        c.ins.push_back(nav::ins_start(perturb_state(x0, j, arc_state_step(j))));
-        c.step.push_back(arc_state_step(j));
-        c.col.push_back(j);
+        initial.push_back(perturb_state(x0, j, arc_state_step(j)));
+        step.push_back(arc_state_step(j));
+        col.push_back(j);
     }
     for (int m = 0; m < n_err; ++m) {
         const std::size_t idx = std::size_t{1} + kArcStates + static_cast<std::size_t>(m);
-        nav::set_imu_error_param(c.errors[idx], m, nav::imu_error_param(errors, m) + sensor_error_step(m));
-        c.ins.push_back(nav::ins_start(x0));
-        c.step.push_back(sensor_error_step(m));
-        c.col.push_back(layout.local_param_column(m));
+        nav::set_imu_error_param(copy_errors[idx], m, nav::imu_error_param(errors, m) + sensor_error_step(m));
+        initial.push_back(x0);
+        step.push_back(sensor_error_step(m));
+        col.push_back(layout.local_param_column(m));
     }
-    return c;
+    return Copies{nav::LockstepCopies(initial, copy_errors, scheme), std::move(step), std::move(col)};
 }
 
 // The states of all copies at time t (interpolated between their last two states).
 std::vector<nav::NavState> states_at(const Copies &c, int64_t t) {
     std::vector<nav::NavState> out;
     out.reserve(c.ins.size());
-    for (const auto &s : c.ins) {
-        out.push_back(interpolate_state(s.nav_prev, s.nav, t));
+    for (std::size_t k = 0; k < c.ins.size(); ++k) {
+        out.push_back(interpolate_state(c.ins.previous(k), c.ins.state(k), t));
     }
     return out;
 }
@@ -267,15 +264,16 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
 
     nav::NavState x0 = est.arc_initial[static_cast<std::size_t>(arc_index)];
     x0.utime = arc.start_utime;
-    Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only, ctx.nominal_only);
+    Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only, ctx.nominal_only,
+                           ctx.config.scheme);
 
     std::size_t j = arc.dgps_begin;
     // DGPS at the arc's start (first arc of a stretch only): the initial states themselves.
     std::vector<nav::NavState> x_now;
     auto current_states = [&]() {
         x_now.clear();
-        for (const auto &s : c.ins) {
-            x_now.push_back(s.nav);
+        for (std::size_t k = 0; k < c.ins.size(); ++k) {
+            x_now.push_back(c.ins.state(k));
         }
     };
     Eigen::Vector3d w_ib_b = imu[arc.imu_begin].dtheta_b / imu[arc.imu_begin].dt_s;
@@ -322,7 +320,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     int64_t last_output_slot = -1;
     for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
         const nav::ImuSample &s = imu[i];
-        nav::mechanize_lockstep(c.ins, c.errors, s, ctx.config.scheme);
+        c.ins.advance(s);
         w_ib_b = s.dtheta_b / s.dt_s;
 
         while (j < arc.dgps_end && dgps[j].utime <= s.utime) {
@@ -344,7 +342,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
         }
         const double t_rel = static_cast<double>(s.utime - arc.start_utime) * 1e-6;
         if (t_rel >= noise_samples.back().t_s + 1.0 || i + 1 == arc.imu_end) {
-            const Eigen::Matrix3d C = c.ins[0].nav.q_bn.toRotationMatrix();
+            const Eigen::Matrix3d C = c.ins.state(0).q_bn.toRotationMatrix();
             noise_samples.push_back({t_rel, C, C * dv_acc / dt_acc, bridged_pos_var, bridged_vel_var, bridged_att_var});
             dv_acc.setZero();
             dt_acc = 0.0;

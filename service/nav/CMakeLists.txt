@@ -4,8 +4,10 @@
 add_library(geotraj_nav
     attitude.cpp
     earth.cpp
+    earth_terms.cpp
     imu_errors.cpp
     lever_arm.cpp
+    lockstep.cpp
     mechanization.cpp
 )
 target_include_directories(geotraj_nav PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,7 @@
 #include "service/nav/mechanization.hpp"
 
 #include "service/nav/attitude.hpp"
-#include "service/nav/wgs84.hpp"
+#include "service/nav/earth_terms.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -10,90 +10,8 @@ namespace geotraj::nav {
 
 namespace {
 
-// Earth quantities at one position and velocity, computed with one sin/cos of latitude.
-struct EarthTerms {
-    double lat; // where they were evaluated, rad
-    double h;   // m
-    double sin_lat;
-    double cos_lat;
-    double M_plus_h;         // M + h, m
-    double N_plus_h;         // N + h, m
-    double dM_dlat;          // dM/dlat, m/rad
-    double dN_dlat;          // dN/dlat, m/rad
-    double dgamma_dlat;      // d(gamma)/d(lat), m/s^2/rad
-    double dgamma_dh;        // d(gamma)/dh, 1/s^2
-    Eigen::Vector3d w_ie_n;  // earth rate in n, rad/s (Groves eq. 5.41)
-    Eigen::Vector3d w_en_n;  // transport rate in n, rad/s (Groves eq. 5.44)
-    Eigen::Vector3d gamma_n; // normal gravity (0, 0, gamma), m/s^2 (TR8350.2 eq. 4-1, 4-3)
-};
-
-// w_en^n = (v_e/(N+h), -v_n/(M+h), -v_e tan lat/(N+h))  (Groves eq. 5.44)
-Eigen::Vector3d transport_rate(const EarthTerms &t, const Eigen::Vector3d &vel_n) {
-    const double inv_Nh = 1.0 / t.N_plus_h;
-    return {vel_n.y() * inv_Nh, -vel_n.x() / t.M_plus_h, -vel_n.y() * inv_Nh * t.sin_lat / t.cos_lat};
-}
-
-EarthTerms earth_terms(double lat, double h, const Eigen::Vector3d &vel_n) {
-    using namespace wgs84;
-    const double sl = std::sin(lat), cl = std::cos(lat);
-    const double s2 = sl * sl;
-    const double w2 = 1.0 - kE2 * s2;
-    const double inv_w = 1.0 / std::sqrt(w2);
-    EarthTerms t;
-    t.lat = lat;
-    t.h = h;
-    t.sin_lat = sl;
-    t.cos_lat = cl;
-    const double N = kA * inv_w;                      // Groves eq. 2.106
-    const double M = N * (1.0 - kE2) * inv_w * inv_w; // Groves eq. 2.105
-    t.M_plus_h = M + h;
-    t.N_plus_h = N + h;
-    // dN/dlat = N e^2 sin cos / w^2, dM/dlat = 3 M e^2 sin cos / w^2 (derivatives of eq. 2.105-2.106)
-    t.dN_dlat = N * kE2 * sl * cl * inv_w * inv_w;
-    t.dM_dlat = 3.0 * M * kE2 * sl * cl * inv_w * inv_w;
-    t.w_ie_n = {kOmegaIe * cl, 0.0, -kOmegaIe * sl};
-    t.w_en_n = transport_rate(t, vel_n);
-    // gamma = gamma_0(lat) H(lat, h), TR8350.2 eq. 4-1 and 4-3
-    const double gamma0 = kGammaE * (1.0 + kSomiglianaK * s2) * inv_w;
-    const double H = 1.0 - 2.0 / kA * (1.0 + kF + kM - 2.0 * kF * s2) * h + 3.0 * h * h / (kA * kA);
-    t.gamma_n = {0.0, 0.0, gamma0 * H};
-    // derivatives for the copies in lockstep (d sin^2/dlat = 2 sin cos)
-    const double ds2 = 2.0 * sl * cl;
-    const double dgamma0 =
-        kGammaE * (kSomiglianaK * ds2 * inv_w + (1.0 + kSomiglianaK * s2) * 0.5 * kE2 * ds2 * inv_w * inv_w * inv_w);
-    const double dH_dlat = 4.0 * kF * ds2 * h / kA;
-    t.dgamma_dlat = dgamma0 * H + gamma0 * dH_dlat;
-    t.dgamma_dh = gamma0 * (-2.0 / kA * (1.0 + kF + kM - 2.0 * kF * s2) + 6.0 * h / (kA * kA));
-    return t;
-}
-
-// The earth terms at a position within metres of where `ref` was evaluated, by first-order
-// expansion (no trigonometry): the perturbed copies of the numerical design matrix stay
-// within a few metres of the nominal run, where the neglected second-order terms are below
-// 1e-12 of the values.
-EarthTerms earth_terms_near(const EarthTerms &ref, double lat, double h, const Eigen::Vector3d &vel_n) {
-    const double dlat = lat - ref.lat, dh = h - ref.h;
-    EarthTerms t = ref;
-    t.lat = lat;
-    t.h = h;
-    t.sin_lat = ref.sin_lat + ref.cos_lat * dlat;
-    t.cos_lat = ref.cos_lat - ref.sin_lat * dlat;
-    t.M_plus_h = ref.M_plus_h + ref.dM_dlat * dlat + dh;
-    t.N_plus_h = ref.N_plus_h + ref.dN_dlat * dlat + dh;
-    t.w_ie_n = {wgs84::kOmegaIe * t.cos_lat, 0.0, -wgs84::kOmegaIe * t.sin_lat};
-    t.w_en_n = transport_rate(t, vel_n);
-    t.gamma_n.z() = ref.gamma_n.z() + ref.dgamma_dlat * dlat + ref.dgamma_dh * dh;
-    return t;
-}
-
-// Copies farther than this from the reference get their own full earth terms.
-bool near(const EarthTerms &ref, double lat, double h) {
-    return std::abs(lat - ref.lat) < 1e-5 && std::abs(h - ref.h) < 100.0;
-}
-
 // The part of a two-sample step that depends only on the body-frame increments (this
-// sample's and the previous one's), not on the navigation state: copies of the state with
-// the same sensor errors share it in mechanize_lockstep.
+// sample's and the previous one's), not on the navigation state.
 struct BodyIncrement {
     Eigen::Quaterniond q_bb; // rotation of the body over the interval, b(k) -> b(k-1)
     Eigen::Vector3d v_total; // u + 1/2 dth x u + 1/6 dth x (dth x u) + scul
@@ -131,9 +49,8 @@ Eigen::Quaterniond attitude_update(const Eigen::Quaterniond &q_bn, const Eigen::
     return q;
 }
 
-// Two-sample mechanization step with the body increment already formed. With a reference,
-// the earth terms are expanded about it (see earth_terms_near); the terms used are returned.
-EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b, const EarthTerms *ref = nullptr) {
+// Two-sample mechanization step with the body increment already formed.
+void step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement &b) {
     const double dt = in.dt_s;
     const NavState &x0 = s.nav;
 
@@ -147,8 +64,7 @@ EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement
         lat_mid += 0.5 * (x0.pos.lat_rad - s.nav_prev.pos.lat_rad);
         h_mid += 0.5 * (x0.pos.h_m - s.nav_prev.pos.h_m);
     }
-    EarthTerms tm = ref != nullptr && near(*ref, lat_mid, h_mid) ? earth_terms_near(*ref, lat_mid, h_mid, vel_mid)
-                                                                 : earth_terms(lat_mid, h_mid, vel_mid);
+    const EarthTerms tm = earth_terms(lat_mid, h_mid, vel_mid);
 
     // Rotation of the n-frame over the interval, zeta = (w_ie + w_en) dt (Groves eq. 5.74).
     const Eigen::Vector3d zeta = (tm.w_ie_n + tm.w_en_n) * dt;
@@ -172,7 +88,6 @@ EarthTerms step_two_sample(InsState &s, const ImuSample &in, const BodyIncrement
 
     s.nav_prev = x0;
     s.nav = x1;
-    return tm;
 }
 
 // The paper's eq. (5)-(6): from x_(i-2) = s.nav_prev and x_(i-1) = s.nav to x_i.
@@ -230,12 +145,6 @@ void advance(InsState &s, const ImuSample &corrected, Scheme scheme) {
     finish(s, corrected);
 }
 
-// True when two copies' sensor errors are the same, so that they correct a sample alike.
-bool same_errors(const ImuErrors &a, const ImuErrors &b) {
-    return a.accel_bias_mps2 == b.accel_bias_mps2 && a.gyro_bias_radps == b.gyro_bias_radps &&
-           a.accel_scale == b.accel_scale && a.gyro_scale == b.gyro_scale && a.gyro_g_sens == b.gyro_g_sens;
-}
-
 } // namespace
 
 InsState ins_start(const NavState &initial) {
@@ -250,47 +159,6 @@ void mechanize(InsState &s, const ImuSample &sample, Scheme scheme) { advance(s,
 
 void mechanize(InsState &s, const ImuSample &raw, const ImuErrors &errors, Scheme scheme) {
     advance(s, remove_imu_errors(raw, errors), scheme);
-}
-
-void mechanize_lockstep(std::span<InsState> states, std::span<const ImuErrors> errors, const ImuSample &raw,
-                        Scheme scheme) {
-    if (states.size() != errors.size()) {
-        throw std::invalid_argument("mechanize_lockstep: one ImuErrors per state is required");
-    }
-    check_interval(raw);
-    if (scheme != Scheme::TwoSample) {
-        for (std::size_t k = 0; k < states.size(); ++k) {
-            advance(states[k], remove_imu_errors(raw, errors[k]), scheme);
-        }
-        return;
-    }
-    // Copies with the same errors as their predecessor and the same increments before this
-    // sample (the initial-value perturbations of the design matrix) reuse its corrected sample
-    // and body increment; the predecessor's inputs are compared as they were before its step.
-    // All copies expand the earth terms about those of copy 0.
-    ImuSample corrected;
-    BodyIncrement body;
-    EarthTerms ref{};
-    int before_samples = -1;
-    Eigen::Vector3d before_dtheta_b = Eigen::Vector3d::Zero(), before_dvel_b = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < states.size(); ++k) {
-        InsState &s = states[k];
-        const bool shared = k > 0 && s.samples == before_samples && s.prev_dtheta_b == before_dtheta_b &&
-                            s.prev_dvel_b == before_dvel_b && same_errors(errors[k], errors[k - 1]);
-        before_samples = s.samples;
-        before_dtheta_b = s.prev_dtheta_b;
-        before_dvel_b = s.prev_dvel_b;
-        if (!shared) {
-            corrected = remove_imu_errors(raw, errors[k]);
-            body = body_increment(corrected, s.prev_dtheta_b, s.prev_dvel_b);
-        }
-        if (k == 0) {
-            ref = step_two_sample(s, corrected, body);
-        } else {
-            step_two_sample(s, corrected, body, &ref);
-        }
-        finish(s, corrected);
-    }
 }
 
 } // namespace geotraj::nav

@@ -28,8 +28,6 @@
 #include "service/nav/imu_sample.hpp"
 #include "service/nav/nav_state.hpp"
 
-#include <span>
-
 namespace geotraj::nav {
 
 enum class Scheme { TwoSample, PaperSimpson };
@@ -51,15 +49,5 @@ void mechanize(InsState &s, const ImuSample &sample, Scheme scheme = Scheme::Two
 
 // Removes the sensor errors `errors` from the raw sample, then advances the state.
 void mechanize(InsState &s, const ImuSample &raw, const ImuErrors &errors, Scheme scheme = Scheme::TwoSample);
-
-// Advances many states in lockstep by the same raw sample, copy k corrected with errors[k]
-// (errors.size() == states.size()). The raw sample is read once, not copied per state;
-// this is the inner loop of the numerical design matrix (paper §3.2). Copies that share
-// copy k-1's errors share its corrected increments; copies within ~60 m of copy 0 expand the
-// earth terms (gravity, earth and transport rate) about copy 0's instead of evaluating them,
-// which agrees with separate steps to rounding (the neglected terms: mechanization.cpp; checked
-// by tests/nav/mechanization_test.cpp, Mechanization.LockstepEqualsSingleSteps).
-void mechanize_lockstep(std::span<InsState> states, std::span<const ImuErrors> errors, const ImuSample &raw,
-                        Scheme scheme = Scheme::TwoSample);
 
 } // namespace geotraj::nav

@@ -2,6 +2,7 @@
 // values + 12 bias/scale parameters + the nominal run: the numerical design matrix of the
 // paper's §3.2). Targets: <= 250 ns per step, <= 80 ns per copy-step in lockstep.
 #include "service/nav/attitude.hpp"
+#include "service/nav/lockstep.hpp"
 #include "service/nav/mechanization.hpp"
 
 #include <benchmark/benchmark.h>
@@ -45,18 +46,19 @@ BENCHMARK(BM_MechanizeStep)->Arg(static_cast<int>(Scheme::TwoSample))->Arg(stati
 
 void BM_MechanizeLockstep22(benchmark::State &state) {
     constexpr int kCopies = 22;
-    std::vector<InsState> copies(kCopies, ins_start(flight_state()));
     std::vector<ImuErrors> errors(kCopies);
     // As in the design matrix: the nominal run and the 9 initial-value perturbations share
     // the nominal sensor errors; each of the other 12 copies perturbs one bias or scale factor.
     for (int j = 0; j < 12; ++j) {
         set_imu_error_param(errors[10 + j], j, 1e-6);
     }
+    const std::vector<NavState> initial(kCopies, flight_state());
+    LockstepCopies copies(initial, errors);
     int i = 0;
     for (auto _ : state) {
         const ImuSample s = turn_sample(++i);
-        mechanize_lockstep(copies, errors, s);
-        benchmark::DoNotOptimize(copies.data());
+        copies.advance(s);
+        benchmark::DoNotOptimize(copies);
     }
     // items = copy-steps, so items_per_second is copy-steps per second
     state.SetItemsProcessed(state.iterations() * kCopies);

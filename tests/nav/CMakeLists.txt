@@ -13,3 +13,6 @@ target_link_libraries(nav_mechanization_test PRIVATE geotraj_nav)
 
 geotraj_test(nav_mechanization_flight_test mechanization_flight_test.cpp)
 target_link_libraries(nav_mechanization_flight_test PRIVATE geotraj_nav geotraj_sim)
+
+geotraj_test(nav_lockstep_test lockstep_test.cpp)
+target_link_libraries(nav_lockstep_test PRIVATE geotraj_nav)
