@@ -1,12 +1,13 @@
 #include "service/adjust/noise_estimation.hpp"
 
-#include "service/adjust/parallel_for.hpp"
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -109,10 +110,52 @@ Score score_terms(const std::vector<Node> &nodes, std::size_t begin, std::size_t
     return s;
 }
 
-// ln L and its gradient in phi, from filtered and smoothed nodes with model m; the nodes' terms
-// summed in fixed blocks (computed on `threads` threads), so the sum does not depend on them.
-Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood, double dgps_tau_s,
-            int threads) {
+// Smooths the filtered nodes (smooth_nodes) and returns ln L and its gradient in phi with
+// model m. The nodes' terms are summed in fixed blocks, so that the sum does not depend on the
+// threads; with more than one thread, a second thread takes each block's terms as soon as the
+// backward pass has left it behind, beside the pass rather than after it.
+Score smooth_and_score(std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood, double dgps_tau_s,
+                       int threads) {
+    constexpr std::size_t kBlock = 64;
+    const std::size_t blocks = (nodes.size() + kBlock - 1) / kBlock;
+    std::vector<Score> parts(blocks);
+    auto block_terms = [&](std::size_t b) {
+        parts[b] = score_terms(nodes, b * kBlock, std::min(nodes.size(), (b + 1) * kBlock), m);
+    };
+    if (threads > 1) {
+        std::atomic<std::size_t> smoothed_from{nodes.size()};
+        std::exception_ptr failure;
+        std::thread terms([&] {
+            try {
+                for (std::size_t b = blocks; b-- > 0;) {
+                    for (std::size_t at = smoothed_from.load(std::memory_order_acquire); at > b * kBlock;
+                         at = smoothed_from.load(std::memory_order_acquire)) {
+                        smoothed_from.wait(at, std::memory_order_acquire);
+                    }
+                    block_terms(b);
+                }
+            } catch (...) {
+                failure = std::current_exception();
+            }
+        });
+        try {
+            smooth_nodes(nodes, &smoothed_from, kBlock);
+        } catch (...) {
+            smoothed_from.store(0, std::memory_order_release); // let the terms thread finish
+            smoothed_from.notify_all();
+            terms.join();
+            throw;
+        }
+        terms.join();
+        if (failure) {
+            std::rethrow_exception(failure);
+        }
+    } else {
+        smooth_nodes(nodes);
+        for (std::size_t b = 0; b < blocks; ++b) {
+            block_terms(b);
+        }
+    }
     Score s;
     s.log_likelihood = log_likelihood;
     {
@@ -126,13 +169,6 @@ Score score(const std::vector<Node> &nodes, const NoiseModel &m, double log_like
             s.gradient[i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk] += 0.5 * (e2 / var[i] - 1.0);
         }
     }
-    constexpr std::size_t kBlock = 64;
-    const std::size_t blocks = (nodes.size() + kBlock - 1) / kBlock;
-    std::vector<Score> parts(blocks);
-    parallel_for(0, static_cast<int>(blocks), threads, [&](int b) {
-        const auto bu = static_cast<std::size_t>(b);
-        parts[bu] = score_terms(nodes, bu * kBlock, std::min(nodes.size(), (bu + 1) * kBlock), m);
-    });
     for (const Score &p : parts) {
         s.gradient += p.gradient;
         for (std::size_t g = 0; g < s.r_count.size(); ++g) {
@@ -171,8 +207,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         fs.q = m.q;
         fs.r = m.r;
         const double ll = filter_nodes(nodes, fs);
-        smooth_nodes(nodes);
-        sc = score(nodes, m, ll, fs.dgps_tau_s, fs.threads);
+        sc = smooth_and_score(nodes, m, ll, fs.dgps_tau_s, fs.threads);
         f = -ll + 0.5 * prior_w * (phi - phi0).cwiseProduct(mask).squaredNorm();
         grad = (-sc.gradient + prior_w * (phi - phi0)).cwiseProduct(mask);
     };

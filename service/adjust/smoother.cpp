@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <future>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -380,30 +382,53 @@ Vector9d join_shift(const SmootherSetup &s, std::size_t k, const nav::NavState &
 
 // One walk over all arcs in time order, the arcs `threads` at a time: each arc is walked into
 // its own visitor (make(k)), and the visitors are handed to merge(k, visitor, end of arc k - 1
-// or nullptr) in arc order, each wave's before the next starts, so that at most `threads`
-// arcs' worth of visitor state is held beside what the merges keep.
+// or nullptr) in arc order. With more than one thread, a wave's merges run on a thread of their
+// own while the next wave is walked (the output's sink formats and stores the epochs of one
+// wave while the next is computed), so that at most two waves' visitor state is held beside
+// what the merges keep; the merges are still one at a time and in arc order.
 template <typename Make, typename Merge>
 void walk_in_waves(const SmootherSetup &s, int threads, Make make, Merge merge) {
+    using Visitor = decltype(make(0));
+    struct Wave {
+        int k0 = 0;
+        std::vector<Visitor> visitors;
+        std::vector<nav::NavState> ends;
+    };
     const int arcs = static_cast<int>(s.arcs.size());
     const int wave = std::max(1, threads);
     nav::NavState prev_end;
+    auto merge_wave = [&](Wave &w) {
+        for (std::size_t i = 0; i < w.visitors.size(); ++i) {
+            const int k = w.k0 + static_cast<int>(i);
+            merge(k, w.visitors[i], k > 0 ? &prev_end : nullptr);
+            prev_end = w.ends[i];
+        }
+    };
+    std::unique_ptr<Wave> merged; // the wave being merged
+    std::future<void> merging;    // its merges, beside the next wave's walk
     for (int k0 = 0; k0 < arcs; k0 += wave) {
         const int k1 = std::min(arcs, k0 + wave);
-        std::vector<decltype(make(0))> visitors;
-        std::vector<nav::NavState> ends(static_cast<std::size_t>(k1 - k0));
-        visitors.reserve(static_cast<std::size_t>(k1 - k0));
+        Wave w{k0, {}, std::vector<nav::NavState>(static_cast<std::size_t>(k1 - k0))};
+        w.visitors.reserve(static_cast<std::size_t>(k1 - k0));
         for (int k = k0; k < k1; ++k) {
-            visitors.push_back(make(k));
+            w.visitors.push_back(make(k));
         }
         parallel_for(k0, k1, wave, [&](int k) {
             const auto i = static_cast<std::size_t>(k - k0);
-            ends[i] = walk_arc(s, static_cast<std::size_t>(k), visitors[i]);
+            w.ends[i] = walk_arc(s, static_cast<std::size_t>(k), w.visitors[i]);
         });
-        for (int k = k0; k < k1; ++k) {
-            const auto i = static_cast<std::size_t>(k - k0);
-            merge(k, visitors[i], k > 0 ? &prev_end : nullptr);
-            prev_end = ends[i];
+        if (merging.valid()) {
+            merging.get(); // the wave before merged (what its merges threw, rethrown)
         }
+        if (wave > 1) {
+            merged = std::make_unique<Wave>(std::move(w));
+            merging = std::async(std::launch::async, [&] { merge_wave(*merged); });
+        } else {
+            merge_wave(w);
+        }
+    }
+    if (merging.valid()) {
+        merging.get();
     }
 }
 

@@ -256,10 +256,19 @@ int reject_outliers(std::vector<Node> &nodes, const DgpsFactors &r, const std::a
     return changed + static_cast<int>(taken.size());
 }
 
-void smooth_nodes(std::vector<Node> &nodes) {
+void smooth_nodes(std::vector<Node> &nodes, std::atomic<std::size_t> *smoothed_from, std::size_t notify_every) {
+    auto smoothed = [&](std::size_t k) {
+        if (smoothed_from != nullptr) {
+            smoothed_from->store(k, std::memory_order_release);
+            if (k % notify_every == 0) {
+                smoothed_from->notify_all();
+            }
+        }
+    };
     Node &last = nodes.back();
     last.z_s = last.z_f;
     last.P_s = last.P_f;
+    smoothed(nodes.size() - 1);
     for (std::size_t k = nodes.size() - 1; k-- > 0;) {
         Node &n = nodes[k];
         const Node &next = nodes[k + 1];
@@ -268,6 +277,7 @@ void smooth_nodes(std::vector<Node> &nodes) {
         const ErrorMatrix G = ldlt.solve(transition_product(next.Phi, n.P_f)).transpose();
         n.z_s = n.z_f + G * (next.z_s - next.z_p);
         n.P_s = symmetric(n.P_f + G * (next.P_s - next.P_p) * G.transpose());
+        smoothed(k);
     }
 }
 

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -176,6 +177,10 @@ int reject_outliers(std::vector<Node> &nodes, const DgpsFactors &r, const std::a
 double robust_test_scale(const std::vector<Node> &nodes, const DgpsFactors &r);
 
 // The Rauch-Tung-Striebel recursion back over the filtered nodes (Groves eq. 3.71-3.73).
-void smooth_nodes(std::vector<Node> &nodes);
+// With `smoothed_from`, the pass stores there the lowest index it has smoothed after each node
+// (release order) and notifies its waiters at every multiple of `notify_every`: a reader on
+// another thread can work on the nodes the pass has left behind.
+void smooth_nodes(std::vector<Node> &nodes, std::atomic<std::size_t> *smoothed_from = nullptr,
+                  std::size_t notify_every = 1);
 
 } // namespace geotraj::adjust
