@@ -182,9 +182,10 @@ Score smooth_and_score(std::vector<Node> &nodes, const NoiseModel &m, double log
 // count.
 using FreeMask = std::array<bool, kComponents>;
 
-// The estimate from `start` over the free components. H_start, when given, is the first inverse
-// curvature (otherwise taken by differences); the std come from the curvature at the end when
-// with_std is set.
+// The estimate from `start` over the free components, in at most max_iterations steps. H_start,
+// when given, is the first inverse curvature (otherwise taken by differences); the std come from
+// the curvature at the end when with_std is set (otherwise from H_start or the quasi-Newton
+// updates).
 struct Run {
     NoiseEstimate estimate;
     double log_likelihood = 0.0;
@@ -192,7 +193,8 @@ struct Run {
 };
 
 Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
-                  const NoiseModel &centre, const FreeMask &free, const ParamMatrix *H_start, bool with_std) {
+                  const NoiseModel &centre, const FreeMask &free, const ParamMatrix *H_start, bool with_std,
+                  int max_iterations = kMaxIterations) {
     FilterSettings fs = settings;
     const Params phi0 = to_params(centre);
     const double prior_w = 1.0 / (kPriorSigma * kPriorSigma);
@@ -252,7 +254,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         H_inv = inverse_hessian(phi, grad); // leaves the nodes elsewhere: the steps below evaluate anew
     }
     NoiseEstimate &est = out.estimate;
-    for (est.iterations = 1; est.iterations <= kMaxIterations; ++est.iterations) {
+    for (est.iterations = 1; est.iterations <= max_iterations; ++est.iterations) {
         Params step = -H_inv * grad;
         const double longest = step.cwiseAbs().maxCoeff();
         if (longest > kMaxStep) {
@@ -294,7 +296,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
             break;
         }
     }
-    est.iterations = std::min(est.iterations, kMaxIterations);
+    est.iterations = std::min(est.iterations, max_iterations);
     if (with_std) {
         H_inv = inverse_hessian(phi, grad);
         evaluate(phi, f, grad, sc); // leaves the nodes at the estimate
@@ -340,13 +342,24 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
             best = std::move(null);
         }
     }
-    // the std from the curvature at the estimate; leaves the nodes filtered and smoothed there
-    best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv, true);
+    // the estimate of the model selected; leaves the nodes filtered and smoothed there
+    best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv, false);
     NoiseEstimate out = best.estimate;
     out.iterations = iterations + best.estimate.iterations;
     out.held = held;
     out.full_inverse_curvature = full_inverse_curvature;
     return out;
+}
+
+NoiseModelStd noise_model_std(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &model,
+                              const NoiseModel &centre, const std::array<bool, kNoiseGroups> &held) {
+    FreeMask free;
+    free.fill(true);
+    for (std::size_t g = 0; g < held.size(); ++g) {
+        free[g] = !held[g];
+    }
+    // no steps: the gradient at the model and the curvature there by differences
+    return estimate_free(nodes, settings, model, centre, free, nullptr, false, 0).estimate.std;
 }
 
 } // namespace geotraj::adjust

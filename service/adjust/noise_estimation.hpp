@@ -57,8 +57,17 @@ struct NoiseEstimate {
 // settings' values). `settings` gives the state prior and the innovation test of the filter
 // runs; its q and r are replaced. Leaves the nodes filtered and smoothed with the estimate.
 // `start_curvature`, when given, is the first inverse curvature of the quasi-Newton steps
-// (an earlier estimate's full_inverse_curvature).
+// (an earlier estimate's full_inverse_curvature). The std in the result are the quasi-Newton
+// steps' (their inverse curvature is built up by the steps): noise_model_std gives those of the
+// curvature, for the estimate that is kept.
 NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
                                    const NoiseModel &centre, const NoiseCurvature *start_curvature = nullptr);
+
+// The std of `model`, an estimate of estimate_noise_model whose selection held the groups
+// `held`: std(theta) = theta std(phi) from the inverse of the objective's curvature at it, taken
+// by differences of the exact gradient. Leaves the nodes filtered and smoothed with a model a
+// difference step away: filter and smooth them again before they are used.
+NoiseModelStd noise_model_std(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &model,
+                              const NoiseModel &centre, const std::array<bool, kNoiseGroups> &held);
 
 } // namespace geotraj::adjust

@@ -780,6 +780,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     bool noise_again = false;
     std::array<bool, 3> lever_axes{}; // the components estimated (lever_arm_step)
     int extra_noise_estimates = kExtraNoiseEstimates;
+    bool std_pending = false; // the noise model estimated, its std not yet taken (noise_model_std)
     LeverArmRegression lever;
     // the chi^2 quantiles of the outlier test and of the gross-error screen, by dimension
     auto critical_values = [](double alpha) {
@@ -909,6 +910,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             fs.use_zero_velocity = true;
             model = e.model;
             r.noise_std = e.std;
+            std_pending = true;
             r.noise_iterations += e.iterations;
             r.noise_converged = e.converged;
             r.noise_held = e.held;
@@ -967,6 +969,17 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             model_changed = hold_insignificant_scales(nodes.front(), next, held);
         }
         if ((r.largest_correction < kRelinearizeBelow && !model_changed) || pass == kMaxRelinearizations) {
+            if (std_pending) {
+                // the noise model's std from the curvature once, about the final nominal (not in
+                // every estimate: each further pass estimates the model again), the nodes then
+                // filtered and smoothed again as the last run left them
+                fs.use_zero_velocity = false;
+                r.noise_std = noise_model_std(nodes, fs, model, settings_model, r.noise_held);
+                fs.use_zero_velocity = true;
+                fs.q = model.q;
+                fs.r = model.r;
+                run();
+            }
             break;
         }
         prev_correction = r.largest_correction;

@@ -42,6 +42,7 @@ public:
     NavState state(std::size_t k) const;
     NavState previous(std::size_t k) const;
 
+    // The copies' storage, four to a packet (public for the step's functions in lockstep.cpp).
     using Pack = Eigen::Array4d; // one value of four copies
     struct Pack3 {
         Pack x, y, z;
