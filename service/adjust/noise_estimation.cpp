@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <exception>
 #include <thread>
 #include <type_traits>
@@ -113,7 +114,8 @@ Score score_terms(const std::vector<Node> &nodes, std::size_t begin, std::size_t
 // Smooths the filtered nodes (smooth_nodes) and returns ln L and its gradient in phi with
 // model m. The nodes' terms are summed in fixed blocks, so that the sum does not depend on the
 // threads; with more than one thread, a second thread takes each block's terms as soon as the
-// backward pass has left it behind, beside the pass rather than after it.
+// backward pass has left it behind, beside the pass rather than after it, and the pass's thread
+// takes what is left once it is done (the blocks claimed last to first from one counter).
 Score smooth_and_score(std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood, double dgps_tau_s,
                        int threads) {
     constexpr std::size_t kBlock = 64;
@@ -124,16 +126,26 @@ Score smooth_and_score(std::vector<Node> &nodes, const NoiseModel &m, double log
     };
     if (threads > 1) {
         std::atomic<std::size_t> smoothed_from{nodes.size()};
+        std::atomic<std::ptrdiff_t> next_block{static_cast<std::ptrdiff_t>(blocks) - 1};
+        std::atomic<bool> aborted{false};
+        // claims blocks, last to first, until none is left; `wait`: each once the pass has left it
+        auto take_blocks = [&](bool wait) {
+            for (std::ptrdiff_t b = next_block.fetch_sub(1); b >= 0; b = next_block.fetch_sub(1)) {
+                const std::size_t first = static_cast<std::size_t>(b) * kBlock;
+                for (std::size_t at = smoothed_from.load(std::memory_order_acquire); wait && at > first;
+                     at = smoothed_from.load(std::memory_order_acquire)) {
+                    if (aborted.load()) {
+                        return;
+                    }
+                    smoothed_from.wait(at, std::memory_order_acquire);
+                }
+                block_terms(static_cast<std::size_t>(b));
+            }
+        };
         std::exception_ptr failure;
         std::thread terms([&] {
             try {
-                for (std::size_t b = blocks; b-- > 0;) {
-                    for (std::size_t at = smoothed_from.load(std::memory_order_acquire); at > b * kBlock;
-                         at = smoothed_from.load(std::memory_order_acquire)) {
-                        smoothed_from.wait(at, std::memory_order_acquire);
-                    }
-                    block_terms(b);
-                }
+                take_blocks(true);
             } catch (...) {
                 failure = std::current_exception();
             }
@@ -141,11 +153,13 @@ Score smooth_and_score(std::vector<Node> &nodes, const NoiseModel &m, double log
         try {
             smooth_nodes(nodes, &smoothed_from, kBlock);
         } catch (...) {
-            smoothed_from.store(0, std::memory_order_release); // let the terms thread finish
+            aborted.store(true); // the terms thread stops at its next wait
+            smoothed_from.store(0, std::memory_order_release);
             smoothed_from.notify_all();
             terms.join();
             throw;
         }
+        take_blocks(false);
         terms.join();
         if (failure) {
             std::rethrow_exception(failure);
@@ -183,9 +197,9 @@ Score smooth_and_score(std::vector<Node> &nodes, const NoiseModel &m, double log
 using FreeMask = std::array<bool, kComponents>;
 
 // The estimate from `start` over the free components, in at most max_iterations steps. H_start,
-// when given, is the first inverse curvature (otherwise taken by differences); the std come from
-// the curvature at the end when with_std is set (otherwise from H_start or the quasi-Newton
-// updates).
+// when given, is the first inverse curvature (otherwise taken by differences at the start); the
+// std come from the inverse curvature at the end (H_start's or the one by differences, updated
+// by the quasi-Newton steps).
 struct Run {
     NoiseEstimate estimate;
     double log_likelihood = 0.0;
@@ -193,7 +207,7 @@ struct Run {
 };
 
 Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
-                  const NoiseModel &centre, const FreeMask &free, const ParamMatrix *H_start, bool with_std,
+                  const NoiseModel &centre, const FreeMask &free, const ParamMatrix *H_start,
                   int max_iterations = kMaxIterations) {
     FilterSettings fs = settings;
     const Params phi0 = to_params(centre);
@@ -251,7 +265,8 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
     if (H_start != nullptr) {
         H_inv = mask.asDiagonal() * *H_start * mask.asDiagonal();
     } else {
-        H_inv = inverse_hessian(phi, grad); // leaves the nodes elsewhere: the steps below evaluate anew
+        // leaves the nodes elsewhere: the steps below evaluate anew (without steps, the caller must)
+        H_inv = inverse_hessian(phi, grad);
     }
     NoiseEstimate &est = out.estimate;
     for (est.iterations = 1; est.iterations <= max_iterations; ++est.iterations) {
@@ -297,10 +312,6 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         }
     }
     est.iterations = std::min(est.iterations, max_iterations);
-    if (with_std) {
-        H_inv = inverse_hessian(phi, grad);
-        evaluate(phi, f, grad, sc); // leaves the nodes at the estimate
-    }
     out.H_inv = H_inv;
     out.log_likelihood = sc.log_likelihood;
     est.model = to_model(phi);
@@ -324,7 +335,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
     static_assert(std::is_same_v<NoiseCurvature, ParamMatrix>);
     FreeMask free;
     free.fill(true);
-    Run best = estimate_free(nodes, settings, start, centre, free, start_curvature, false);
+    Run best = estimate_free(nodes, settings, start, centre, free, start_curvature);
     const ParamMatrix full_inverse_curvature = best.H_inv;
     // Akaike's rule for each DGPS error walk (noise_estimation.hpp): 2 (ln L - ln L_held) > 2
     std::array<bool, kNoiseGroups> held{};
@@ -334,7 +345,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
         without[static_cast<std::size_t>(g)] = false;
         NoiseModel at_setting = best.estimate.model;
         at_setting.q[static_cast<std::size_t>(g)] = centre.q[static_cast<std::size_t>(g)];
-        Run null = estimate_free(nodes, settings, at_setting, centre, without, &best.H_inv, false);
+        Run null = estimate_free(nodes, settings, at_setting, centre, without, &best.H_inv);
         iterations += null.estimate.iterations;
         if (2.0 * (best.log_likelihood - null.log_likelihood) < 2.0) {
             free = without;
@@ -343,7 +354,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
         }
     }
     // the estimate of the model selected; leaves the nodes filtered and smoothed there
-    best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv, false);
+    best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv);
     NoiseEstimate out = best.estimate;
     out.iterations = iterations + best.estimate.iterations;
     out.held = held;
@@ -359,7 +370,7 @@ NoiseModelStd noise_model_std(std::vector<Node> &nodes, const FilterSettings &se
         free[g] = !held[g];
     }
     // no steps: the gradient at the model and the curvature there by differences
-    return estimate_free(nodes, settings, model, centre, free, nullptr, false, 0).estimate.std;
+    return estimate_free(nodes, settings, model, centre, free, nullptr, 0).estimate.std;
 }
 
 } // namespace geotraj::adjust

@@ -20,8 +20,9 @@
 //   d ln L / d r_g = 1/2 sum_i [(e_i^2 + (H P_s H^T)_ii) / (r_g^2 var_i) - 1 / r_g],
 // and the DGPS errors' stationary prior at the first node adds 1/2 [E(e_0^2) / var_0 - 1] per
 // axis in phi of its walk (var_0 = q tau / 2).
-// The curvature is taken by differences of that gradient at the start and at the end; the
-// reported std come from its inverse at the end (std(theta) = theta std(phi)).
+// The curvature is taken by differences of that gradient at the start (the quasi-Newton steps
+// update its inverse) and, for the std of the estimate kept, at the end (noise_model_std:
+// std(theta) = theta std(phi) from its inverse).
 //
 // The time-correlated DGPS errors are then selected by Akaike's rule (Akaike 1974) in its
 // likelihood-ratio form: each walk, vertical then horizontal, is held at its setting (the model

@@ -1,5 +1,5 @@
 // Independent work spread over worker threads: the arcs' passes (each arc has its own initial
-// values and mechanization), the smoother's gains and the terms of the noise model's score.
+// values and mechanization) and the smoother's walks over the arcs.
 #pragma once
 
 #include <algorithm>

@@ -385,7 +385,8 @@ Vector9d join_shift(const SmootherSetup &s, std::size_t k, const nav::NavState &
 // or nullptr) in arc order. With more than one thread, a wave's merges run on a thread of their
 // own while the next wave is walked (the output's sink formats and stores the epochs of one
 // wave while the next is computed), so that at most two waves' visitor state is held beside
-// what the merges keep; the merges are still one at a time and in arc order.
+// what the merges keep; the merges are still one at a time and in arc order. What a merge throws
+// is rethrown after the next wave's walk (unless that walk throws first).
 template <typename Make, typename Merge>
 void walk_in_waves(const SmootherSetup &s, int threads, Make make, Merge merge) {
     using Visitor = decltype(make(0));
@@ -909,8 +910,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             curvature = e.full_inverse_curvature;
             fs.use_zero_velocity = true;
             model = e.model;
-            r.noise_std = e.std;
-            std_pending = true;
+            std_pending = true; // the std: noise_model_std, once the relinearizations stop
             r.noise_iterations += e.iterations;
             r.noise_converged = e.converged;
             r.noise_held = e.held;
@@ -976,8 +976,6 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 fs.use_zero_velocity = false;
                 r.noise_std = noise_model_std(nodes, fs, model, settings_model, r.noise_held);
                 fs.use_zero_velocity = true;
-                fs.q = model.q;
-                fs.r = model.r;
                 run();
             }
             break;

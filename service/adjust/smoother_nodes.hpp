@@ -119,7 +119,7 @@ struct FilterSettings {
     NoiseDensities q{};
     DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
     bool use_zero_velocity = true; // false: the zero-velocity updates are left out
-    int threads = 1;               // for the noise model's score
+    int threads = 1;               // above 1: the noise model's score beside the smoother's pass
 };
 
 // The stationary variance of each DGPS error state, q tau / 2 (Gelb 1974 eq. 3.8-6), in the

@@ -91,7 +91,7 @@ TEST(Lockstep, EqualsSingleSteps) {
 }
 
 // Copies with the same sensor errors and other initial states (the design matrix's initial-value
-// perturbations) share the corrected sample: still the single steps.
+// perturbations): still the single steps.
 TEST(Lockstep, SharedErrorsOtherStartsEqualSingleSteps) {
     ImuErrors e;
     e.accel_bias_mps2 = {1e-3, -2e-3, 5e-4};
