@@ -781,7 +781,6 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     bool noise_again = false;
     std::array<bool, 3> lever_axes{}; // the components estimated (lever_arm_step)
     int extra_noise_estimates = kExtraNoiseEstimates;
-    bool std_pending = false; // the noise model estimated, its std not yet taken (noise_model_std)
     LeverArmRegression lever;
     // the chi^2 quantiles of the outlier test and of the gross-error screen, by dimension
     auto critical_values = [](double alpha) {
@@ -910,7 +909,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             curvature = e.full_inverse_curvature;
             fs.use_zero_velocity = true;
             model = e.model;
-            std_pending = true; // the std: noise_model_std, once the relinearizations stop
+            // its std: noise_model_std, once the relinearizations stop
             r.noise_iterations += e.iterations;
             r.noise_converged = e.converged;
             r.noise_held = e.held;
@@ -969,7 +968,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             model_changed = hold_insignificant_scales(nodes.front(), next, held);
         }
         if ((r.largest_correction < kRelinearizeBelow && !model_changed) || pass == kMaxRelinearizations) {
-            if (std_pending) {
+            if (config.noise_model == NoiseModelMode::Estimate) { // estimated in the first pass at least
                 // the noise model's std from the curvature once, about the final nominal (not in
                 // every estimate: each further pass estimates the model again), the nodes then
                 // filtered and smoothed again as the last run left them
