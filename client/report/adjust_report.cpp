@@ -99,13 +99,16 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
         out += "estimated sensor errors: none (sensor_errors = none)\n";
     }
     if (!s.noise_model.empty()) {
-        out += printf_string("noise model (%s%s%s):\n", s.noise_model.c_str(),
-                             s.imu_grade.empty() ? "" : (", from the " + s.imu_grade + " preset").c_str(),
-                             s.noise_model == "estimated"
-                                 ? printf_string(" in %d steps, %s", s.noise_iterations,
-                                                 s.noise_converged ? "converged" : "NOT converged")
-                                       .c_str()
-                                 : "");
+        out += printf_string(
+            "noise model (%s%s%s):\n", s.noise_model.c_str(),
+            s.imu_grade.empty() ? "" : (", from the " + s.imu_grade + " preset").c_str(),
+            s.noise_model == "estimated"
+                ? printf_string(
+                      "%s in %d steps, %s",
+                      s.noise_start.empty() ? "" : (", started from the " + s.noise_start + " grade's figures").c_str(),
+                      s.noise_iterations, s.noise_converged ? "converged" : "NOT converged")
+                      .c_str()
+                : "");
         for (const adjust::EstimatedParameter &p : s.noise) {
             out += printf_string("  %-27s %12.5g +- %-10.3g %s\n", p.name.c_str(), p.value, p.std, p.unit.c_str());
         }
@@ -202,6 +205,7 @@ nlohmann::ordered_json adjust_summary_json(const adjust::AdjustResult &result, c
         }
         j["noise_model"] = {{"source", s.noise_model},
                             {"imu_grade", s.imu_grade},
+                            {"start", s.noise_start.empty() ? "settings" : s.noise_start},
                             {"smoother_runs", s.smoother_runs},
                             {"smoother_largest_correction_std", s.smoother_largest_correction},
                             {"iterations", s.noise_iterations},

@@ -278,27 +278,42 @@ std::string to_string(ImuGrade grade) {
     return "consumer";
 }
 
-void apply_imu_grade(AdjustConfig &c, ImuGrade grade) {
-    // Typical figures of each grade (Groves 2013 §4.4, tables 4.1 and 4.2; Titterton & Weston
-    // 2004 ch. 8) as starting values of the estimated noise model, and sensor-error priors
-    // wide enough for the grade's turn-on biases and scale factors.
-    struct Preset {
-        double arw_deg_per_sqrt_h, vrw_mps_per_sqrt_h, gyro_bi_deg_per_h, accel_bi_mgal, tau_s;
-        double accel_prior_mgal, gyro_prior_deg_per_h, scale_prior_ppm, arc_s;
-    };
-    constexpr Preset kPresets[] = {
+namespace {
+
+// Typical figures of each grade (Groves 2013 §4.4, tables 4.1 and 4.2; Titterton & Weston
+// 2004 ch. 8) as starting values of the estimated noise model, and sensor-error priors
+// wide enough for the grade's turn-on biases and scale factors.
+struct Preset {
+    double arw_deg_per_sqrt_h, vrw_mps_per_sqrt_h, gyro_bi_deg_per_h, accel_bi_mgal, tau_s;
+    double accel_prior_mgal, gyro_prior_deg_per_h, scale_prior_ppm, arc_s;
+};
+
+const Preset &preset(ImuGrade grade) {
+    static constexpr Preset kPresets[] = {
         {0.003, 0.03, 0.027, 15.0, 14400.0, 5000.0, 100.0, 10000.0, 60.0}, // navigation
         {0.1, 0.05, 1.0, 50.0, 3600.0, 10000.0, 300.0, 10000.0, 60.0},     // tactical
         {0.3, 0.1, 10.0, 200.0, 600.0, 50000.0, 2000.0, 20000.0, 30.0},    // mems
         {1.0, 0.3, 50.0, 1000.0, 300.0, 100000.0, 5000.0, 50000.0, 10.0},  // consumer
     };
-    const Preset &p = kPresets[static_cast<int>(grade)];
+    return kPresets[static_cast<int>(grade)];
+}
+
+} // namespace
+
+void apply_grade_noise_figures(AdjustConfig &c, ImuGrade grade) {
+    const Preset &p = preset(grade);
     constexpr double kDeg = 3.14159265358979323846 / 180.0;
-    c.imu_grade = grade;
     c.arw_rad_per_sqrt_s = p.arw_deg_per_sqrt_h * kDeg / 60.0;
     c.vrw_mps_per_sqrt_s = p.vrw_mps_per_sqrt_h / 60.0;
     c.gyro_bias_instability_radps = p.gyro_bi_deg_per_h * kDeg / 3600.0;
     c.accel_bias_instability_mps2 = p.accel_bi_mgal * 1e-5;
+}
+
+void apply_imu_grade(AdjustConfig &c, ImuGrade grade) {
+    const Preset &p = preset(grade);
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    c.imu_grade = grade;
+    apply_grade_noise_figures(c, grade);
     c.bias_correlation_time_s = p.tau_s;
     c.accel_bias_prior_mps2 = p.accel_prior_mgal * 1e-5;
     c.gyro_bias_prior_radps = p.gyro_prior_deg_per_h * kDeg / 3600.0;

@@ -174,4 +174,9 @@ std::string to_string(ImuGrade grade);
 // bias correlation time and arc length (the table in README.md, "Engine settings").
 void apply_imu_grade(AdjustConfig &config, ImuGrade grade);
 
+// Sets only the grade's typical noise figures (ARW, VRW and the two bias instabilities; not
+// their correlation time): the starting values the noise model's estimate compares
+// (smoother.hpp).
+void apply_grade_noise_figures(AdjustConfig &config, ImuGrade grade);
+
 } // namespace geotraj::adjust

@@ -953,6 +953,7 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         sum.noise_model = config.noise_model == NoiseModelMode::Estimate ? "estimated" : "fixed";
         sum.noise_iterations = sm.noise_iterations;
         sum.noise_converged = sm.noise_converged;
+        sum.noise_start = sm.noise_start_grade ? to_string(*sm.noise_start_grade) : "";
         sum.noise = noise_parameters(sm.noise, sm.noise_std, config);
         sum.smoother_runs = sm.relinearizations;
         sum.zupt_used = sm.zupt_used;
@@ -1153,6 +1154,9 @@ Candidate adjust_with_noise_model(const AdjustInput &input, PreparedInput &in, c
     const AdjustSummary &f = first.result.summary;
     s.iterations += f.iterations;
     s.noise_iterations += f.noise_iterations;
+    if (s.noise_start.empty()) {
+        s.noise_start = f.noise_start; // the second starts from the first's estimate
+    }
     s.processing_time_s += f.processing_time_s;
     s.mechanization_time_s += f.mechanization_time_s;
     s.solve_time_s += f.solve_time_s;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <stdexcept>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -22,8 +23,10 @@ using ParamMatrix = Eigen::Matrix<double, kComponents, kComponents>;
 
 const double kPriorSigma = std::log(1000.0);
 constexpr int kMaxIterations = 40;
-// Converged when every component's expected change is below this (in ln theta).
+// Converged when every component's expected change is below kStdFraction of its std, and at
+// least below kTolerance (in ln theta).
 constexpr double kTolerance = 0.01;
+constexpr double kStdFraction = 0.1;
 // The largest change of one component in one step (in ln theta).
 constexpr double kMaxStep = 3.0;
 // The step of the curvature's differences (in ln theta).
@@ -306,7 +309,13 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
             const ParamMatrix I = ParamMatrix::Identity();
             H_inv = (I - rho * s * y.transpose()) * H_inv * (I - rho * y * s.transpose()) + rho * s * s.transpose();
         }
-        if ((H_inv * grad).cwiseAbs().maxCoeff() < kTolerance && s.cwiseAbs().maxCoeff() < kTolerance) {
+        // converged when each component's last step and next expected one are below a tenth of
+        // its std (the inverse curvature's; at least kTolerance): the step test in the scale of
+        // the variables (Dennis & Schnabel 1983 §7.2), here the scale the data give them; closer
+        // than that they do not tell the estimates apart, and a component the flight barely
+        // shows would creep on for many steps
+        const Params tol = (kStdFraction * H_inv.diagonal().cwiseMax(0.0).cwiseSqrt()).cwiseMax(kTolerance);
+        if (((H_inv * grad).cwiseAbs() - tol).maxCoeff() < 0.0 && (s.cwiseAbs() - tol).maxCoeff() < 0.0) {
             est.converged = true;
             break;
         }
@@ -340,6 +349,7 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
     // Akaike's rule for each DGPS error walk (noise_estimation.hpp): 2 (ln L - ln L_held) > 2
     std::array<bool, kNoiseGroups> held{};
     int iterations = best.estimate.iterations;
+    bool nodes_at_best = true; // the nodes filtered and smoothed with the best model (each run leaves them at its end)
     for (const int g : {kDgpsVerticalWalk, kDgpsHorizontalWalk}) {
         FreeMask without = free;
         without[static_cast<std::size_t>(g)] = false;
@@ -352,14 +362,44 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
             held[static_cast<std::size_t>(g)] = true;
             best = std::move(null);
         }
+        nodes_at_best = held[static_cast<std::size_t>(g)];
     }
-    // the estimate of the model selected; leaves the nodes filtered and smoothed there
-    best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv);
+    if (!best.estimate.converged) {
+        // the estimate of the model selected, on from where its run stopped; leaves the nodes there
+        best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv);
+        iterations += best.estimate.iterations;
+    } else if (!nodes_at_best) {
+        // the nodes filtered and smoothed with the model selected again (one run, no steps)
+        estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv, 0);
+    }
     NoiseEstimate out = best.estimate;
-    out.iterations = iterations + best.estimate.iterations;
+    out.iterations = iterations;
     out.held = held;
     out.full_inverse_curvature = full_inverse_curvature;
     return out;
+}
+
+std::size_t best_noise_start(std::vector<Node> &nodes, const FilterSettings &settings,
+                             const std::vector<NoiseModel> &candidates, const NoiseModel &centre) {
+    if (candidates.empty()) {
+        throw std::invalid_argument("best_noise_start: no candidate");
+    }
+    FilterSettings fs = settings;
+    const Params phi0 = to_params(centre);
+    const double prior_w = 1.0 / (kPriorSigma * kPriorSigma);
+    std::size_t best = 0;
+    double best_f = 0.0;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+        fs.q = candidates[i].q;
+        fs.r = candidates[i].r;
+        // the objective of estimate_free with every component free
+        const double f = -filter_nodes(nodes, fs) + 0.5 * prior_w * (to_params(candidates[i]) - phi0).squaredNorm();
+        if (i == 0 || f < best_f) {
+            best = i;
+            best_f = f;
+        }
+    }
+    return best;
 }
 
 NoiseModelStd noise_model_std(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &model,

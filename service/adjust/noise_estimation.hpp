@@ -64,6 +64,16 @@ struct NoiseEstimate {
 NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
                                    const NoiseModel &centre, const NoiseCurvature *start_curvature = nullptr);
 
+// Of the candidate starts of an estimate (e.g. the settings' values and the IMU grades' typical
+// figures), the one with the highest objective (ln L with the prior about `centre`), one filter
+// run each. The likelihood is flat in phi where a group's noise is far below what the others
+// put in the states (exp(phi) -> 0), so a gradient method from a start decades off can settle
+// on such a plateau, with the group's noise set to nothing, instead of in the basin of the
+// data's level. Leaves the nodes filtered with the last candidate. Throws
+// std::invalid_argument without candidates.
+std::size_t best_noise_start(std::vector<Node> &nodes, const FilterSettings &settings,
+                             const std::vector<NoiseModel> &candidates, const NoiseModel &centre);
+
 // The std of `model`, an estimate of estimate_noise_model whose selection held the groups
 // `held`: std(theta) = theta std(phi) from the inverse of the objective's curvature at it, taken
 // by differences of the exact gradient. Leaves the nodes filtered and smoothed with a model a

@@ -110,6 +110,9 @@ struct AdjustSummary {
     std::string noise_model; // "estimated", "fixed", or empty without the smoother
     int noise_iterations = 0;
     bool noise_converged = false;
+    // The grade whose typical figures the estimate started from because the data fit them
+    // better than the settings' values ("" = from the settings'; smoother.hpp).
+    std::string noise_start;
     std::vector<EstimatedParameter> noise;
     int smoother_runs = 0;                    // relinearizations of the smoother (smoother.hpp)
     double smoother_largest_correction = 0.0; // of its last run, in std

@@ -904,8 +904,32 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             // both would be pulled to the rest level (on the real walk it took the horizontal DGPS
             // wander out of the model and rejected 14 fixes instead of 6).
             fs.use_zero_velocity = false;
+            NoiseModel start = model;
+            if (!curvature) {
+                // the first estimate: from the settings' values or, when the data fit one of them
+                // better, a grade's typical figures (best_noise_start; the settings are often a
+                // grade's preset or a data sheet's, decades from the sensor's)
+                std::vector<NoiseModel> starts{model};
+                std::vector<std::optional<ImuGrade>> start_grade{std::nullopt};
+                for (ImuGrade g : {ImuGrade::Navigation, ImuGrade::Tactical, ImuGrade::Mems, ImuGrade::Consumer}) {
+                    AdjustConfig c = config;
+                    apply_grade_noise_figures(c, g);
+                    NoiseModel m = settings_model;
+                    m.q = noise_densities(c);
+                    // a grade's figures the settings already are (to their rounding) once only
+                    const bool same = std::equal(m.q.begin(), m.q.end(), model.q.begin(),
+                                                 [](double a, double b) { return std::abs(std::log(a / b)) < 1e-3; });
+                    if (!same) {
+                        starts.push_back(m);
+                        start_grade.emplace_back(g);
+                    }
+                }
+                const std::size_t chosen = best_noise_start(nodes, fs, starts, settings_model);
+                start = starts[chosen];
+                r.noise_start_grade = start_grade[chosen];
+            }
             const NoiseEstimate e =
-                estimate_noise_model(nodes, fs, model, settings_model, curvature ? &*curvature : nullptr);
+                estimate_noise_model(nodes, fs, start, settings_model, curvature ? &*curvature : nullptr);
             curvature = e.full_inverse_curvature;
             fs.use_zero_velocity = true;
             model = e.model;

@@ -121,6 +121,9 @@ struct SmootherResult {
     int noise_iterations = 0;
     bool noise_converged = false;
     std::array<bool, kNoiseGroups> noise_held{}; // held at their settings by the model selection
+    // The grade whose typical figures the estimate started from, when the data fit them better
+    // than the settings' (best_noise_start); none: the settings'.
+    std::optional<ImuGrade> noise_start_grade;
     // The scale factors (accelerometer x y z, gyro x y z) as the smoother estimated them, with
     // their std; a group held at zero (Akaike's rule, smoother.cpp) has std 0.
     Eigen::Matrix<double, 6, 1> scale_factors = Eigen::Matrix<double, 6, 1>::Zero();

@@ -296,6 +296,26 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
     EXPECT_FALSE(touched(408645.0, 408650.0));
 }
 
+// The solution does not hang on the rounding of its input: the lever arm given 1e-8 m different,
+// far below anything a survey measures, gives the same trajectory to a millimetre. From the
+// navigation defaults, the noise model's estimate once settled by as little as that in one of
+// two optima 2 cm apart at the withheld fixes (one with the ARW set to almost nothing, where the
+// likelihood is flat in it); it now starts from the grade's figures the data fit best.
+TEST(ThirdPartyFlights, RealWalkDoesNotHangOnRounding) {
+    const test::TempDir dir_a, dir_b;
+    const WalkScore a = score_walk(dir_a, "", "defaults");
+    const WalkScore b = score_walk(dir_b, "--set lever_arm_m=0,-0.05000001,0", "the lever arm 1e-8 m off");
+    ASSERT_FALSE(a.summary.empty());
+    ASSERT_FALSE(b.summary.empty());
+    EXPECT_NEAR(a.horizontal_rms_m, b.horizontal_rms_m, 0.001);
+    EXPECT_NEAR(a.horizontal_max_m, b.horizontal_max_m, 0.001);
+    EXPECT_NEAR(a.vertical_rms_m, b.vertical_rms_m, 0.001);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(a.summary.at("lever_arm_m").at(i).get<double>(), b.summary.at("lever_arm_m").at(i).get<double>(),
+                    0.001);
+    }
+}
+
 // The walk with the noise figures of its data sheet as its author used them (README: ARW 0.23
 // deg/rt-h and VRW 0.041 m/s/rt-h times 4, bias instabilities of a MEMS), the model fixed, the
 // fixes' std scaled by the sigma0 of 2.1 a first run shows, and the lever arm held as given.
