@@ -103,10 +103,11 @@ std::string format_adjust_summary(const adjust::AdjustResult &result, const adju
             "noise model (%s%s%s):\n", s.noise_model.c_str(),
             s.imu_grade.empty() ? "" : (", from the " + s.imu_grade + " preset").c_str(),
             s.noise_model == "estimated"
-                ? printf_string(
-                      "%s in %d steps, %s",
-                      s.noise_start.empty() ? "" : (", started from the " + s.noise_start + " grade's figures").c_str(),
-                      s.noise_iterations, s.noise_converged ? "converged" : "NOT converged")
+                ? printf_string("%s in %d steps, %s",
+                                s.noise_start.empty()
+                                    ? ""
+                                    : (", started from the " + s.noise_start + " grade's noise figures").c_str(),
+                                s.noise_iterations, s.noise_converged ? "converged" : "NOT converged")
                       .c_str()
                 : "");
         for (const adjust::EstimatedParameter &p : s.noise) {

@@ -281,8 +281,8 @@ std::string to_string(ImuGrade grade) {
 namespace {
 
 // Typical figures of each grade (Groves 2013 §4.4, tables 4.1 and 4.2; Titterton & Weston
-// 2004 ch. 8) as starting values of the estimated noise model, and sensor-error priors
-// wide enough for the grade's turn-on biases and scale factors.
+// 2004 ch. 8): its noise (the settings of the estimated noise model, the centre of its prior),
+// and sensor-error priors wide enough for the grade's turn-on biases and scale factors.
 struct Preset {
     double arw_deg_per_sqrt_h, vrw_mps_per_sqrt_h, gyro_bi_deg_per_h, accel_bi_mgal, tau_s;
     double accel_prior_mgal, gyro_prior_deg_per_h, scale_prior_ppm, arc_s;
@@ -298,25 +298,25 @@ const Preset &preset(ImuGrade grade) {
     return kPresets[static_cast<int>(grade)];
 }
 
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
 } // namespace
 
 void apply_grade_noise_figures(AdjustConfig &c, ImuGrade grade) {
     const Preset &p = preset(grade);
-    constexpr double kDeg = 3.14159265358979323846 / 180.0;
-    c.arw_rad_per_sqrt_s = p.arw_deg_per_sqrt_h * kDeg / 60.0;
+    c.arw_rad_per_sqrt_s = p.arw_deg_per_sqrt_h * kRadPerDeg / 60.0;
     c.vrw_mps_per_sqrt_s = p.vrw_mps_per_sqrt_h / 60.0;
-    c.gyro_bias_instability_radps = p.gyro_bi_deg_per_h * kDeg / 3600.0;
+    c.gyro_bias_instability_radps = p.gyro_bi_deg_per_h * kRadPerDeg / 3600.0;
     c.accel_bias_instability_mps2 = p.accel_bi_mgal * 1e-5;
 }
 
 void apply_imu_grade(AdjustConfig &c, ImuGrade grade) {
     const Preset &p = preset(grade);
-    constexpr double kDeg = 3.14159265358979323846 / 180.0;
     c.imu_grade = grade;
     apply_grade_noise_figures(c, grade);
     c.bias_correlation_time_s = p.tau_s;
     c.accel_bias_prior_mps2 = p.accel_prior_mgal * 1e-5;
-    c.gyro_bias_prior_radps = p.gyro_prior_deg_per_h * kDeg / 3600.0;
+    c.gyro_bias_prior_radps = p.gyro_prior_deg_per_h * kRadPerDeg / 3600.0;
     c.scale_prior = p.scale_prior_ppm * 1e-6;
     c.arc_length_s = p.arc_s;
 }

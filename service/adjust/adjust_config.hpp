@@ -170,13 +170,14 @@ void validate(const AdjustConfig &config);
 std::string to_string(nav::ImuErrorSet set);
 std::string to_string(ImuGrade grade);
 
-// Sets the grade's starting values of the noise model, a-priori std of the sensor errors,
-// bias correlation time and arc length (the table in README.md, "Engine settings").
+// Sets the grade's noise figures (the noise model's settings: the centre of its estimate's
+// prior and one of its starts), a-priori std of the sensor errors, bias correlation time and
+// arc length (the table in README.md, "Engine settings").
 void apply_imu_grade(AdjustConfig &config, ImuGrade grade);
 
 // Sets only the grade's typical noise figures (ARW, VRW and the two bias instabilities; not
-// their correlation time): the starting values the noise model's estimate compares
-// (smoother.hpp).
+// their correlation time): the candidate starts of the noise model's estimate
+// (best_noise_start in noise_estimation.hpp).
 void apply_grade_noise_figures(AdjustConfig &config, ImuGrade grade);
 
 } // namespace geotraj::adjust

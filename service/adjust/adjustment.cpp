@@ -606,13 +606,14 @@ struct PendingOutput {
 struct Candidate {
     AdjustResult result;
     std::unique_ptr<PendingOutput> output;
+    std::optional<NoiseStart> noise_end; // the smoother's last noise estimate (noise_model estimate)
 };
 
 // One solution from the prepared input `in` (prepare_input of `input` with settings that
 // prepare it as `config` would: the grades' presets and the estimated noise model do not
 // change it); sets in's static periods and gyro-bias centre for this config.
 Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustConfig &config, const ProgressLog &log,
-                      const CancelCheck &cancelled) {
+                      const CancelCheck &cancelled, const NoiseStart *noise_start = nullptr) {
     const auto t_start = Clock::now();
     validate(config);
     in.gyro_bias_prior_centre_radps.setZero();
@@ -928,6 +929,7 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
     result.lever_arm_m = est.lever_arm_b;
 
     std::string selection_note;
+    std::optional<NoiseStart> noise_end;
     if (config.smoother) {
         // The last stage: the trajectory, the residuals, their tests and sigma0 from the
         // smoother about the adjusted solution (smoother.hpp).
@@ -939,7 +941,8 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
                                   est,
                                   output_interval_us(config),
                                   [&] { adj.check_cancelled(); },
-                                  worker_threads(config.threads)};
+                                  worker_threads(config.threads),
+                                  noise_start};
         SmootherResult sm = smooth_trajectory(setup);
         pending->smoothed = std::move(sm.smoothed);
         result.residuals = std::move(sm.residuals);
@@ -954,6 +957,7 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         sum.noise_iterations = sm.noise_iterations;
         sum.noise_converged = sm.noise_converged;
         sum.noise_start = sm.noise_start_grade ? to_string(*sm.noise_start_grade) : "";
+        noise_end = std::move(sm.noise_end);
         sum.noise = noise_parameters(sm.noise, sm.noise_std, config);
         sum.smoother_runs = sm.relinearizations;
         sum.zupt_used = sm.zupt_used;
@@ -1043,7 +1047,7 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
     pending->config = config;
     pending->arcs = std::move(arcs);
     pending->layout = layout;
-    return Candidate{std::move(result), std::move(pending)};
+    return Candidate{std::move(result), std::move(pending), std::move(noise_end)};
 }
 
 // The output pass of the chosen solution: its trajectory to the sink (or into the result),
@@ -1148,7 +1152,8 @@ Candidate adjust_with_noise_model(const AdjustInput &input, PreparedInput &in, c
         log("adjusting again with the estimated noise model");
     }
     first.output.reset(); // not the solution: its input and nodes go before the second's are made
-    Candidate second_c = adjust_once(input, in, *next, log, cancelled);
+    // the smoother's noise estimate from the first's (its model and curvature), not anew
+    Candidate second_c = adjust_once(input, in, *next, log, cancelled, first.noise_end ? &*first.noise_end : nullptr);
     AdjustResult &second = second_c.result;
     AdjustSummary &s = second.summary;
     const AdjustSummary &f = first.result.summary;

@@ -23,10 +23,10 @@ using ParamMatrix = Eigen::Matrix<double, kComponents, kComponents>;
 
 const double kPriorSigma = std::log(1000.0);
 constexpr int kMaxIterations = 40;
-// Converged when every component's expected change is below kStdFraction of its std, and at
-// least below kTolerance (in ln theta).
-constexpr double kTolerance = 0.01;
+// Converged when no component's last and next expected change exceeds kStdFraction of its
+// std, or kTolerance (in ln theta) where that is larger.
 constexpr double kStdFraction = 0.1;
+constexpr double kTolerance = 0.01;
 // The largest change of one component in one step (in ln theta).
 constexpr double kMaxStep = 3.0;
 // The step of the curvature's differences (in ln theta).
@@ -294,7 +294,8 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         }
         if (!accepted) {
             evaluate(phi, f, grad, sc); // back to the best point; no step lowers the objective
-            est.converged = (H_inv.diagonal().cwiseSqrt().cwiseProduct(grad.cwiseAbs()).maxCoeff()) < 10 * kTolerance;
+            // converged when no component's gradient is worth a tenth of its std
+            est.converged = (H_inv.diagonal().cwiseSqrt().cwiseProduct(grad.cwiseAbs()).maxCoeff()) < kStdFraction;
             break;
         }
         const Params s = phi_new - phi, y = grad_new - grad;
@@ -314,8 +315,9 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         // the variables (Dennis & Schnabel 1983 §7.2), here the scale the data give them; closer
         // than that they do not tell the estimates apart, and a component the flight barely
         // shows would creep on for many steps
-        const Params tol = (kStdFraction * H_inv.diagonal().cwiseMax(0.0).cwiseSqrt()).cwiseMax(kTolerance);
-        if (((H_inv * grad).cwiseAbs() - tol).maxCoeff() < 0.0 && (s.cwiseAbs() - tol).maxCoeff() < 0.0) {
+        const Eigen::Array<double, kComponents, 1> tol =
+            (kStdFraction * H_inv.diagonal().cwiseMax(0.0).cwiseSqrt()).cwiseMax(kTolerance).array();
+        if (((H_inv * grad).cwiseAbs().array() < tol).all() && (s.cwiseAbs().array() < tol).all()) {
             est.converged = true;
             break;
         }
@@ -349,7 +351,6 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
     // Akaike's rule for each DGPS error walk (noise_estimation.hpp): 2 (ln L - ln L_held) > 2
     std::array<bool, kNoiseGroups> held{};
     int iterations = best.estimate.iterations;
-    bool nodes_at_best = true; // the nodes filtered and smoothed with the best model (each run leaves them at its end)
     for (const int g : {kDgpsVerticalWalk, kDgpsHorizontalWalk}) {
         FreeMask without = free;
         without[static_cast<std::size_t>(g)] = false;
@@ -362,15 +363,11 @@ NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSetting
             held[static_cast<std::size_t>(g)] = true;
             best = std::move(null);
         }
-        nodes_at_best = held[static_cast<std::size_t>(g)];
     }
     if (!best.estimate.converged) {
-        // the estimate of the model selected, on from where its run stopped; leaves the nodes there
+        // the estimate of the model selected, on from where its run stopped
         best = estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv);
         iterations += best.estimate.iterations;
-    } else if (!nodes_at_best) {
-        // the nodes filtered and smoothed with the model selected again (one run, no steps)
-        estimate_free(nodes, settings, best.estimate.model, centre, free, &best.H_inv, 0);
     }
     NoiseEstimate out = best.estimate;
     out.iterations = iterations;

@@ -22,7 +22,15 @@
 // axis in phi of its walk (var_0 = q tau / 2).
 // The curvature is taken by differences of that gradient at the start (the quasi-Newton steps
 // update its inverse) and, for the std of the estimate kept, at the end (noise_model_std:
-// std(theta) = theta std(phi) from its inverse).
+// std(theta) = theta std(phi) from its inverse). The steps stop once no component's last and
+// next expected change exceeds a tenth of its std (the step test in the variables' scale;
+// Dennis & Schnabel 1983 §7.2): the data do not tell closer estimates apart.
+//
+// The start: the likelihood is flat in phi where a group's noise is far below what the others
+// put in the states (exp(phi) -> 0), so that steps from a start decades off can settle there,
+// with that noise set to nothing. The first estimate starts from the candidate the data fit
+// best (best_noise_start): the settings' values and each IMU grade's typical noise figures
+// (adjust_config.hpp) at the settings' correlation time.
 //
 // The time-correlated DGPS errors are then selected by Akaike's rule (Akaike 1974) in its
 // likelihood-ratio form: each walk, vertical then horizontal, is held at its setting (the model
@@ -56,7 +64,9 @@ struct NoiseEstimate {
 
 // Estimates the noise model starting from `start`, with the prior about `centre` (the
 // settings' values). `settings` gives the state prior and the innovation test of the filter
-// runs; its q and r are replaced. Leaves the nodes filtered and smoothed with the estimate.
+// runs; its q and r are replaced. Leaves the nodes filtered and smoothed with one of the models
+// it tried (the last of the model selection's): filter and smooth them again with the estimate
+// before they are used.
 // `start_curvature`, when given, is the first inverse curvature of the quasi-Newton steps
 // (an earlier estimate's full_inverse_curvature). The std in the result are the quasi-Newton
 // steps' (their inverse curvature is built up by the steps): noise_model_std gives those of the

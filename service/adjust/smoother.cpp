@@ -762,12 +762,16 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     const int sensor_errors = nav::imu_error_count(config.sensor_errors);
     NoiseModel settings_model;
     settings_model.q = noise_densities(config);
-    NoiseModel model = settings_model;
+    NoiseModel model = setup.noise_start != nullptr ? setup.noise_start->model : settings_model;
     SmootherResult r;
     Estimate est = setup.estimate;
     std::vector<Node> nodes;
-    std::vector<std::size_t> arc_start;      // the node of each arc's start
-    std::optional<NoiseCurvature> curvature; // of the last noise estimate, to start the next
+    std::vector<std::size_t> arc_start; // the node of each arc's start
+    // of the last noise estimate, to start the next
+    std::optional<NoiseCurvature> curvature;
+    if (setup.noise_start != nullptr) {
+        curvature = setup.noise_start->inverse_curvature;
+    }
     double prev_correction = 1e300;
     ScaleGroupsHeld held{};
     bool scales_selected = false, model_changed_before = false;
@@ -793,9 +797,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     const std::array<double, 7> crit_by_dim = critical_values(config.outlier_alpha);
     const std::array<double, 7> gross_by_dim = critical_values(kGrossErrorAlpha);
     for (int pass = 1;; ++pass) {
-        const SmootherSetup current{setup.input,        setup.config, setup.arcs,
-                                    setup.layout,       est,          setup.output_interval_us,
-                                    setup.check_cancel, setup.threads};
+        const SmootherSetup current{setup.input,        setup.config,  setup.arcs,
+                                    setup.layout,       est,           setup.output_interval_us,
+                                    setup.check_cancel, setup.threads, nullptr};
         nodes.clear(); // the last run's storage, its pages already mapped
         nodes.reserve(node_count_bound(setup));
         arc_start.clear();
@@ -906,7 +910,8 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             fs.use_zero_velocity = false;
             NoiseModel start = model;
             if (!curvature) {
-                // the first estimate: from the settings' values or, when the data fit one of them
+                // the first estimate without an earlier one (setup.noise_start): from the
+                // settings' values or, when the data fit one of them
                 // better, a grade's typical figures (best_noise_start; the settings are often a
                 // grade's preset or a data sheet's, decades from the sensor's)
                 std::vector<NoiseModel> starts{model};
@@ -1008,6 +1013,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         est = std::move(next);
     }
     r.noise = model;
+    if (curvature) {
+        r.noise_end = NoiseStart{model, *curvature};
+    }
     r.lever_arm_b = est.lever_arm_b;
     r.lever_arm_moved = lever_axes[0] || lever_axes[1] || lever_axes[2];
     if (sensor_errors >= 12) {
@@ -1082,7 +1090,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
 void write_smoothed_trajectory(const SmootherSetup &setup, const SmoothedNodes &smoothed, const TrajectorySink &sink) {
     const SmootherSetup final_setup{setup.input,        setup.config,      setup.arcs,
                                     setup.layout,       smoothed.estimate, setup.output_interval_us,
-                                    setup.check_cancel, setup.threads};
+                                    setup.check_cancel, setup.threads,     nullptr};
     // the per-arc writers each start with a fresh slot; an arc's first epoch in the slot of
     // the one before's last is dropped here, as one writer over all arcs would
     const int64_t interval = setup.output_interval_us;

@@ -77,6 +77,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace geotraj::adjust {
@@ -85,6 +86,13 @@ namespace geotraj::adjust {
 // its nominal), only errors this improbable are rejected, each test over the median test's
 // scale (median_test_scale in statistics.hpp).
 constexpr double kGrossErrorAlpha = 1e-7;
+
+// An estimate of the noise model to start from: its model and the inverse curvature its steps
+// ended with (NoiseEstimate::full_inverse_curvature).
+struct NoiseStart {
+    NoiseModel model;
+    NoiseCurvature inverse_curvature = NoiseCurvature::Zero();
+};
 
 struct SmootherSetup {
     const PreparedInput &input;
@@ -95,6 +103,10 @@ struct SmootherSetup {
     int64_t output_interval_us = 0;     // 0 = every IMU sample
     std::function<void()> check_cancel; // called before each arc of a pass (from its thread); may throw
     int threads = 1;                    // the arcs' walks run this many at a time
+    // With noise_model estimate: an earlier adjustment's estimate (its noise_end) for the first
+    // runs and the first estimate to start from; none: the settings' values, the estimate from
+    // them or from the grade's figures the data fit better (best_noise_start).
+    const NoiseStart *noise_start = nullptr;
 };
 
 // What the output pass needs of a smoother run: the smoothed nodes, the nominal they are
@@ -124,6 +136,8 @@ struct SmootherResult {
     // The grade whose typical figures the estimate started from, when the data fit them better
     // than the settings' (best_noise_start); none: the settings'.
     std::optional<ImuGrade> noise_start_grade;
+    // The last estimate (noise_model estimate), for an adjustment that starts from it.
+    std::optional<NoiseStart> noise_end;
     // The scale factors (accelerometer x y z, gyro x y z) as the smoother estimated them, with
     // their std; a group held at zero (Akaike's rule, smoother.cpp) has std 0.
     Eigen::Matrix<double, 6, 1> scale_factors = Eigen::Matrix<double, 6, 1>::Zero();

@@ -297,7 +297,8 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
 }
 
 // The solution does not hang on the rounding of its input: the lever arm given 1e-8 m different,
-// far below anything a survey measures, gives the same trajectory to a millimetre. From the
+// far below anything a survey measures, gives the same lever arm and the same scores at the
+// withheld fixes to a millimetre. From the
 // navigation defaults, the noise model's estimate once settled by as little as that in one of
 // two optima 2 cm apart at the withheld fixes (one with the ARW set to almost nothing, where the
 // likelihood is flat in it); it now starts from the grade's figures the data fit best.
@@ -307,6 +308,10 @@ TEST(ThirdPartyFlights, RealWalkDoesNotHangOnRounding) {
     const WalkScore b = score_walk(dir_b, "--set lever_arm_m=0,-0.05000001,0", "the lever arm 1e-8 m off");
     ASSERT_FALSE(a.summary.empty());
     ASSERT_FALSE(b.summary.empty());
+    for (const WalkScore *s : {&a, &b}) {
+        EXPECT_TRUE(s->summary.at("noise_model").at("converged").get<bool>());
+    }
+    EXPECT_EQ(a.summary.at("noise_model").at("start"), b.summary.at("noise_model").at("start"));
     EXPECT_NEAR(a.horizontal_rms_m, b.horizontal_rms_m, 0.001);
     EXPECT_NEAR(a.horizontal_max_m, b.horizontal_max_m, 0.001);
     EXPECT_NEAR(a.vertical_rms_m, b.vertical_rms_m, 0.001);
