@@ -7,12 +7,14 @@
 //     outages), gunzipped into the temporary folder; geotraj runs with --gps-week 2350 --set
 //     lever_arm_m=-0.30,0.10,-1.20 only, KF-GINS with its README's true initial state and noise
 //     ("config A").
+// A third row, "told", runs geotraj with what KF-GINS is told of the IMU noise and the noise
+// model fixed: the cost of the engine without the estimate of its noise model.
 // Each program runs as a child process measured by wait4: wall time, CPU time (user + system),
 // peak RSS and the bytes it wrote; the CPU ratio geotraj / KF-GINS; for geotraj the engine's own
 // split of its time (the summary's processing-time line) and what lies outside it (parse, start
 // and exit: the process's wall time minus the engine's). After all timed runs (so that this
 // process is still small when it forks them: a child's ru_maxrss starts from its parent's peak),
-// untimed and for information, the position errors of both against the truth through geotraj's
+// untimed and for information, the position errors of all three against the truth through geotraj's
 // truth comparison (geotraj adjust --truth run again; KF-GINS's KF_GINS_Navresult.nav read as a
 // .nav file).
 //
@@ -364,7 +366,27 @@ std::vector<std::string> geotraj_adjust_argv(const Case &c) {
     return argv;
 }
 
-// KF-GINS, then geotraj adjust, on the case's files; prints their two rows.
+// geotraj told what KF-GINS is told of the IMU noise, the model fixed: ARW, VRW and the bias
+// Gauss-Markov sigma and correlation time (KF-GINS's scale-factor processes have no
+// counterpart: geotraj's scale factors are constants).
+std::vector<std::string> told_noise_flags(const KfGinsSetup &k) {
+    auto set = [](const char *key, double value) {
+        char text[96];
+        std::snprintf(text, sizeof text, "%s=%.9g", key, value);
+        return std::vector<std::string>{"--set", text};
+    };
+    std::vector<std::string> flags{"--set", "noise_model=fixed"};
+    for (const auto &f : {set("arw_deg_per_sqrt_h", k.arw[0]), set("vrw_mps_per_sqrt_h", k.vrw[0]),
+                          set("gyro_bias_instability_deg_per_h", k.gyro_bias_std[0]),
+                          set("accel_bias_instability_mgal", k.accel_bias_std[0]),
+                          set("bias_correlation_time_s", k.corr_time_h * kSecondsPerHour)}) {
+        flags.insert(flags.end(), f.begin(), f.end());
+    }
+    return flags;
+}
+
+// KF-GINS, then geotraj adjust, then geotraj told KF-GINS's noise figures (told_noise_flags),
+// on the case's files; prints their three rows.
 void time_case(const Case &c, const Options &o) {
     const double start_sow = first_imu_sow(c.imu);
     const InitialState x0 = truth_at(c.truth, start_sow);
@@ -395,30 +417,49 @@ void time_case(const Case &c, const Options &o) {
                   gt.m.wall_s - number_after(gt_log, "processing time:"));
     gt.stages = outside + engine;
 
+    Run told;
+    const fs::path told_log = c.dir / "adjust-told.txt";
+    std::vector<std::string> told_argv = geotraj_adjust_argv(c);
+    const std::vector<std::string> told_flags = told_noise_flags(c.kf);
+    told_argv.insert(told_argv.end(), told_flags.begin(), told_flags.end());
+    told.m = run_measured(told_argv, told_log.string());
+    require_ok(told.m, "geotraj adjust, told the noise", told_log);
+    told.written_mib = mib(static_cast<double>(fs::file_size(c.dir / "traj.csv")));
+    told.stages = line_starting(told_log.string(), "processing time");
+
     print_row(c, "KF-GINS", kf, 0.0);
     print_row(c, "geotraj", gt, gt.m.cpu_s / kf.m.cpu_s);
+    print_row(c, "told", told, told.m.cpu_s / kf.m.cpu_s);
     std::fflush(stdout);
 }
 
-// Untimed: position errors of both programs' trajectories against the truth (geotraj adjust
-// --truth run again; KF-GINS's output read by this process, after every timed run).
-void accuracy_case(const Case &c) {
-    const fs::path log = c.dir / "adjust-truth.txt";
+// geotraj's position errors from `adjust --truth` run with `flags` besides the case's; the row.
+void print_geotraj_accuracy(const Case &c, const char *label, const std::vector<std::string> &flags,
+                            const char *format) {
+    const fs::path log = c.dir / (std::string("adjust-truth-") + label + ".txt");
     std::vector<std::string> argv = geotraj_adjust_argv(c);
+    argv.insert(argv.end(), flags.begin(), flags.end());
     argv.insert(argv.end(), {"--truth", c.truth.string()});
     require_ok(run_measured(argv, log.string()), "geotraj adjust --truth", log);
-    const geotraj::client::TruthComparison k = nav_accuracy(kf_gins_out(c) / "KF_GINS_Navresult.nav", c.truth);
     const std::vector<double> rms = numbers_after(log, "  position rms m");
     const std::vector<double> max = numbers_after(log, "  position max m");
     if (rms.size() != 3 || max.size() != 3) {
         throw std::runtime_error("no accuracy table in the output of geotraj adjust --truth:" + log_tail(log));
     }
+    std::printf(format, c.name.c_str(), label, number_after(log, "accuracy against truth:"), rms[0], rms[1], rms[2],
+                number_after(log, "  position rms 3D"), max[0], max[1], max[2]);
+}
+
+// Untimed: position errors of the three runs' trajectories against the truth (geotraj adjust
+// --truth run again; KF-GINS's output read by this process, after every timed run).
+void accuracy_case(const Case &c) {
+    const geotraj::client::TruthComparison k = nav_accuracy(kf_gins_out(c) / "KF_GINS_Navresult.nav", c.truth);
     const char *format = "  %-4s %-8s %7.0f   %7.4f %7.4f %7.4f %8.4f   %7.3f %7.3f %7.3f\n";
     std::printf(format, c.name.c_str(), "KF-GINS", static_cast<double>(k.epochs), k.pos_rms_ned_m.x(),
                 k.pos_rms_ned_m.y(), k.pos_rms_ned_m.z(), k.pos_rms_3d_m, k.pos_max_ned_m.x(), k.pos_max_ned_m.y(),
                 k.pos_max_ned_m.z());
-    std::printf(format, c.name.c_str(), "geotraj", number_after(log, "accuracy against truth:"), rms[0], rms[1], rms[2],
-                number_after(log, "  position rms 3D"), max[0], max[1], max[2]);
+    print_geotraj_accuracy(c, "geotraj", {}, format);
+    print_geotraj_accuracy(c, "told", told_noise_flags(c.kf), format);
     std::fflush(stdout);
 }
 
@@ -468,13 +509,14 @@ int main(int argc, char **argv) {
         for (const Case &c : cases) {
             time_case(c, o);
         }
+        std::printf("told = geotraj with KF-GINS's IMU noise figures and noise_model fixed (what KF-GINS is told; "
+                    "geotraj estimates them otherwise)\n");
         std::printf("cpu_ratio = geotraj CPU / KF-GINS CPU (user + system, whole process); peak_MiB = the child's "
                     "ru_maxrss, which Linux floors at this process's own peak at the fork (%.1f MiB); load average "
                     "after the timed runs %s\n",
                     peak_rss_mib("self"), load_average().c_str());
         if (o.accuracy) {
-            std::printf(
-                "\naccuracy against the truth (untimed; geotraj's truth comparison for both), position in m:\n");
+            std::printf("\naccuracy against the truth (untimed; geotraj's truth comparison for all), position in m:\n");
             std::printf("  %-4s %-8s %7s   %7s %7s %7s %8s   %7s %7s %7s\n", "case", "program", "epochs", "rms_N",
                         "rms_E", "rms_D", "rms_3D", "max_N", "max_E", "max_D");
             for (const Case &c : cases) {
