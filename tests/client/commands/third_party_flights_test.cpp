@@ -129,6 +129,8 @@ TEST(ThirdPartyFlights, SouthernEwWithDefaults) {
     expect_near_smoother(j, {0.0094, 0.0062, 0.0137}, 1.1);
     // the heading too: the README's smoother 0.00107 deg RMS
     EXPECT_LE(j.at("truth").at("rpy_rms_deg")[2].get<double>(), 1.1 * 0.00107);
+    // a navigation-grade IMU: its noise estimate starts from the (navigation-grade) defaults
+    EXPECT_EQ(j.at("noise_model").at("start").get<std::string>(), "settings");
 }
 
 // MEMS, ground start, two outages, lever arm; defaults plus the GPS week and the lever arm:
@@ -143,6 +145,9 @@ TEST(ThirdPartyFlights, MemsGroundStartWithDefaults) {
     expect_honest_and_seamless(j);
     EXPECT_LE(j.at("dgps").at("rejected").get<int>(), 0.02 * j.at("dgps").at("epochs").get<int>());
     EXPECT_NEAR(component(j, "arw"), 0.15, 0.3 * 0.15);
+    // the defaults' navigation-grade noise is decades below this MEMS unit's: the estimate starts
+    // from a poorer grade's figures, which the data fit better (best_noise_start)
+    EXPECT_NE(j.at("noise_model").at("start").get<std::string>(), "settings");
     // (the VRW is printed, not bounded: its estimate, 0.035 +- 0.008, lies 1.8 std from the
     // generator's 0.05, at the edge of the 30 % asked; the 120 s at rest would fix it, issue 14
     // item 5)
