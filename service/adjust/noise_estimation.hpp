@@ -28,9 +28,10 @@
 //
 // The start: the likelihood is flat in phi where a group's noise is far below what the others
 // put in the states (exp(phi) -> 0), so that steps from a start decades off can settle there,
-// with that noise set to nothing. The first estimate starts from the candidate the data fit
-// best (best_noise_start): the settings' values and each IMU grade's typical noise figures
-// (adjust_config.hpp) at the settings' correlation time.
+// with that noise set to nothing. The smoother's first estimate starts from the candidate the
+// data fit best (best_noise_start): the settings' values and each IMU grade's typical noise
+// figures (adjust_config.hpp) at the settings' correlation time; when the adjustment is run
+// again with an estimated model, from that estimate and its curvature (smoother.hpp).
 //
 // The time-correlated DGPS errors are then selected by Akaike's rule (Akaike 1974) in its
 // likelihood-ratio form: each walk, vertical then horizontal, is held at its setting (the model
@@ -57,8 +58,8 @@ struct NoiseEstimate {
     bool converged = false;
     std::array<bool, kNoiseGroups> held{}; // groups held at their settings by the model selection
     // of the model with every group free, at its estimate: where an estimate about a nominal
-    // moved a little (the smoother's next run) can start instead of taking the curvature by
-    // differences again
+    // moved a little (the smoother's next run, or the next adjustment's smoother) can start
+    // instead of taking the curvature by differences again
     NoiseCurvature full_inverse_curvature = NoiseCurvature::Zero();
 };
 

@@ -882,9 +882,10 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         if (pass == 1 && config.max_rejection_rounds > 0) {
             // Gross errors out before the noise model is fitted (a blunder of metres among
             // centimetre fixes would be taken for noise and hide itself): the smoothed residuals'
-            // test at kGrossErrorAlpha over the scale the median test shows, since the settings'
-            // noise model may be far too tight for the IMU. Whatever fits once the nominal is
-            // close comes back (reject_outliers).
+            // test at kGrossErrorAlpha over the scale the median test shows, since the noise
+            // model before its estimate (the settings', or an earlier adjustment's estimate) may
+            // be far too tight for the IMU. Whatever fits once the nominal is close comes back
+            // (reject_outliers).
             run();
             rejection_rounds([&] {
                 const double scale = robust_test_scale(nodes, fs.r);

@@ -134,7 +134,7 @@ struct SmootherResult {
     bool noise_converged = false;
     std::array<bool, kNoiseGroups> noise_held{}; // held at their settings by the model selection
     // The grade whose typical figures the estimate started from, when the data fit them better
-    // than the settings' (best_noise_start); none: the settings'.
+    // than the settings' (best_noise_start); none: the settings' or setup.noise_start.
     std::optional<ImuGrade> noise_start_grade;
     // The last estimate (noise_model estimate), for an adjustment that starts from it.
     std::optional<NoiseStart> noise_end;

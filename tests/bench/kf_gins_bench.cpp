@@ -366,9 +366,19 @@ std::vector<std::string> geotraj_adjust_argv(const Case &c) {
     return argv;
 }
 
+// The engine's split of a geotraj run (its processing-time line) and what lies outside it.
+std::string stage_split(const Run &r, const fs::path &log) {
+    char outside[96];
+    std::snprintf(outside, sizeof outside, "outside the engine (parse, start, exit) %.3f s wall; ",
+                  r.m.wall_s - number_after(log, "processing time:"));
+    return outside + line_starting(log.string(), "processing time");
+}
+
 // geotraj told what KF-GINS is told of the IMU noise, the model fixed: ARW, VRW and the bias
-// Gauss-Markov sigma and correlation time (KF-GINS's scale-factor processes have no
-// counterpart: geotraj's scale factors are constants).
+// Gauss-Markov sigma and correlation time. geotraj's biases are random walks of that process's
+// density 2 sigma^2 / tau (error_dynamics.hpp), a looser model than KF-GINS's Gauss-Markov
+// states where the flight is long against tau; KF-GINS's scale-factor processes have no
+// counterpart (geotraj's scale factors are constants).
 std::vector<std::string> told_noise_flags(const KfGinsSetup &k) {
     auto set = [](const char *key, double value) {
         char text[96];
@@ -411,11 +421,7 @@ void time_case(const Case &c, const Options &o) {
     gt.m = run_measured(geotraj_adjust_argv(c), gt_log.string());
     require_ok(gt.m, "geotraj adjust", gt_log);
     gt.written_mib = mib(static_cast<double>(fs::file_size(c.dir / "traj.csv")));
-    const std::string engine = line_starting(gt_log.string(), "processing time");
-    char outside[96];
-    std::snprintf(outside, sizeof outside, "outside the engine (parse, start, exit) %.3f s wall; ",
-                  gt.m.wall_s - number_after(gt_log, "processing time:"));
-    gt.stages = outside + engine;
+    gt.stages = stage_split(gt, gt_log);
 
     Run told;
     const fs::path told_log = c.dir / "adjust-told.txt";
@@ -425,7 +431,7 @@ void time_case(const Case &c, const Options &o) {
     told.m = run_measured(told_argv, told_log.string());
     require_ok(told.m, "geotraj adjust, told the noise", told_log);
     told.written_mib = mib(static_cast<double>(fs::file_size(c.dir / "traj.csv")));
-    told.stages = line_starting(told_log.string(), "processing time");
+    told.stages = stage_split(told, told_log);
 
     print_row(c, "KF-GINS", kf, 0.0);
     print_row(c, "geotraj", gt, gt.m.cpu_s / kf.m.cpu_s);

@@ -145,8 +145,10 @@ TEST(ThirdPartyFlights, MemsGroundStartWithDefaults) {
     expect_honest_and_seamless(j);
     EXPECT_LE(j.at("dgps").at("rejected").get<int>(), 0.02 * j.at("dgps").at("epochs").get<int>());
     EXPECT_NEAR(component(j, "arw"), 0.15, 0.3 * 0.15);
-    // the defaults' navigation-grade noise is decades below this MEMS unit's: the estimate starts
-    // from a poorer grade's figures, which the data fit better (best_noise_start)
+    // the defaults' navigation-grade noise is decades below this MEMS unit's: the solution is the
+    // defaults' (no poorer grade's preset needed), its estimate started from a poorer grade's
+    // figures, which the data fit better (best_noise_start)
+    EXPECT_EQ(j.at("noise_model").at("imu_grade").get<std::string>(), "");
     EXPECT_NE(j.at("noise_model").at("start").get<std::string>(), "settings");
     // (the VRW is printed, not bounded: its estimate, 0.035 +- 0.008, lies 1.8 std from the
     // generator's 0.05, at the edge of the 30 % asked; the 120 s at rest would fix it, issue 14
@@ -303,10 +305,10 @@ TEST(ThirdPartyFlights, RealWalkWithheldWindows) {
 
 // The solution does not hang on the rounding of its input: the lever arm given 1e-8 m different,
 // far below anything a survey measures, gives the same lever arm and the same scores at the
-// withheld fixes to a millimetre. From the
-// navigation defaults, the noise model's estimate once settled by as little as that in one of
-// two optima 2 cm apart at the withheld fixes (one with the ARW set to almost nothing, where the
-// likelihood is flat in it); it now starts from the grade's figures the data fit best.
+// withheld fixes to a millimetre. From the navigation defaults, the noise model's estimate once
+// settled by as little as that in one of two optima 2 cm apart at the withheld fixes (one with
+// the ARW set to almost nothing, where the likelihood is flat in it); it now starts from the
+// grade's figures the data fit best.
 TEST(ThirdPartyFlights, RealWalkDoesNotHangOnRounding) {
     const test::TempDir dir_a, dir_b;
     const WalkScore a = score_walk(dir_a, "", "defaults");
