@@ -22,6 +22,7 @@ using Params = Eigen::Matrix<double, kComponents, 1>;
 using ParamMatrix = Eigen::Matrix<double, kComponents, kComponents>;
 
 const double kPriorSigma = std::log(1000.0);
+const double kPriorWeight = 1.0 / (kPriorSigma * kPriorSigma);
 constexpr int kMaxIterations = 40;
 // Converged when no component's last and next expected change exceeds kStdFraction of its
 // std, or kTolerance (in ln theta) where that is larger.
@@ -31,6 +32,12 @@ constexpr double kTolerance = 0.01;
 constexpr double kMaxStep = 3.0;
 // The step of the curvature's differences (in ln theta).
 constexpr double kDifferenceStep = 0.05;
+
+// The objective to be minimized, f = -ln L - ln prior (noise_estimation.hpp), over the
+// components `mask` frees (1; 0 where held).
+double objective(double log_likelihood, const Params &phi, const Params &phi0, const Params &mask) {
+    return -log_likelihood + 0.5 * kPriorWeight * (phi - phi0).cwiseProduct(mask).squaredNorm();
+}
 
 NoiseModel to_model(const Params &phi) {
     NoiseModel m;
@@ -214,7 +221,6 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
                   int max_iterations = kMaxIterations) {
     FilterSettings fs = settings;
     const Params phi0 = to_params(centre);
-    const double prior_w = 1.0 / (kPriorSigma * kPriorSigma);
     Params mask;
     for (int j = 0; j < kComponents; ++j) {
         mask[j] = free[static_cast<std::size_t>(j)] ? 1.0 : 0.0;
@@ -227,8 +233,8 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         fs.r = m.r;
         const double ll = filter_nodes(nodes, fs);
         sc = smooth_and_score(nodes, m, ll, fs.dgps_tau_s, fs.threads);
-        f = -ll + 0.5 * prior_w * (phi - phi0).cwiseProduct(mask).squaredNorm();
-        grad = (-sc.gradient + prior_w * (phi - phi0)).cwiseProduct(mask);
+        f = objective(ll, phi, phi0, mask);
+        grad = (-sc.gradient + kPriorWeight * (phi - phi0)).cwiseProduct(mask);
     };
     Run out;
     Params phi = to_params(start), grad;
@@ -239,7 +245,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
     // overstate it by the information the states do not carry), made positive definite; zero in
     // the held components.
     auto inverse_hessian = [&](const Params &at, const Params &grad_at) {
-        ParamMatrix H = ParamMatrix::Identity() * prior_w;
+        ParamMatrix H = ParamMatrix::Identity() * kPriorWeight;
         for (int j = 0; j < kComponents; ++j) {
             const bool unobserved = j >= kNoiseGroups && sc.r_count[static_cast<std::size_t>(j - kNoiseGroups)] == 0;
             if (mask[j] == 0.0 || unobserved) {
@@ -256,11 +262,11 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
             if (mask[j] == 0.0) {
                 H.row(j).setZero();
                 H.col(j).setZero();
-                H(j, j) = prior_w;
+                H(j, j) = kPriorWeight;
             }
         }
         const Eigen::SelfAdjointEigenSolver<ParamMatrix> es(0.5 * (H + H.transpose()));
-        const Params ev = es.eigenvalues().cwiseMax(prior_w);
+        const Params ev = es.eigenvalues().cwiseMax(kPriorWeight);
         const ParamMatrix inv = es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
         return ParamMatrix(mask.asDiagonal() * inv * mask.asDiagonal());
     };
@@ -383,14 +389,13 @@ std::size_t best_noise_start(std::vector<Node> &nodes, const FilterSettings &set
     }
     FilterSettings fs = settings;
     const Params phi0 = to_params(centre);
-    const double prior_w = 1.0 / (kPriorSigma * kPriorSigma);
     std::size_t best = 0;
     double best_f = 0.0;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
         fs.q = candidates[i].q;
         fs.r = candidates[i].r;
         // the objective of estimate_free with every component free
-        const double f = -filter_nodes(nodes, fs) + 0.5 * prior_w * (to_params(candidates[i]) - phi0).squaredNorm();
+        const double f = objective(filter_nodes(nodes, fs), to_params(candidates[i]), phi0, Params::Ones());
         if (i == 0 || f < best_f) {
             best = i;
             best_f = f;

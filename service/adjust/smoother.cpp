@@ -754,6 +754,32 @@ LeverArmStep lever_arm_step(const LeverArmRegression &reg, const Eigen::Vector3d
     return st;
 }
 
+// The candidate starts of the first noise estimate (best_noise_start): the settings' model, then
+// each grade's typical noise figures (apply_grade_noise_figures) with the settings' DGPS figures
+// and factors, a grade the settings already are (to their rounding) left out; each with the
+// grade it comes from (none: the settings).
+struct NoiseStarts {
+    std::vector<NoiseModel> models;
+    std::vector<std::optional<ImuGrade>> grades;
+};
+
+NoiseStarts noise_starts(const AdjustConfig &config, const NoiseModel &settings_model) {
+    NoiseStarts starts{{settings_model}, {std::nullopt}};
+    for (ImuGrade g : {ImuGrade::Navigation, ImuGrade::Tactical, ImuGrade::Mems, ImuGrade::Consumer}) {
+        AdjustConfig c = config;
+        apply_grade_noise_figures(c, g);
+        NoiseModel m = settings_model;
+        m.q = noise_densities(c);
+        const bool same = std::equal(m.q.begin(), m.q.end(), settings_model.q.begin(),
+                                     [](double a, double b) { return std::abs(std::log(a / b)) < 1e-3; });
+        if (!same) {
+            starts.models.push_back(m);
+            starts.grades.emplace_back(g);
+        }
+    }
+    return starts;
+}
+
 } // namespace
 
 SmootherResult smooth_trajectory(const SmootherSetup &setup) {
@@ -912,27 +938,13 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             NoiseModel start = model;
             if (!curvature) {
                 // the first estimate without an earlier one (setup.noise_start): from the
-                // settings' values or, when the data fit one of them
-                // better, a grade's typical figures (best_noise_start; the settings are often a
-                // grade's preset or a data sheet's, decades from the sensor's)
-                std::vector<NoiseModel> starts{model};
-                std::vector<std::optional<ImuGrade>> start_grade{std::nullopt};
-                for (ImuGrade g : {ImuGrade::Navigation, ImuGrade::Tactical, ImuGrade::Mems, ImuGrade::Consumer}) {
-                    AdjustConfig c = config;
-                    apply_grade_noise_figures(c, g);
-                    NoiseModel m = settings_model;
-                    m.q = noise_densities(c);
-                    // a grade's figures the settings already are (to their rounding) once only
-                    const bool same = std::equal(m.q.begin(), m.q.end(), model.q.begin(),
-                                                 [](double a, double b) { return std::abs(std::log(a / b)) < 1e-3; });
-                    if (!same) {
-                        starts.push_back(m);
-                        start_grade.emplace_back(g);
-                    }
-                }
-                const std::size_t chosen = best_noise_start(nodes, fs, starts, settings_model);
-                start = starts[chosen];
-                r.noise_start_grade = start_grade[chosen];
+                // settings' values or, when the data fit one of them better, a grade's typical
+                // figures (the settings are often a grade's preset or a data sheet's, decades from
+                // the sensor's)
+                const NoiseStarts starts = noise_starts(config, settings_model);
+                const std::size_t chosen = best_noise_start(nodes, fs, starts.models, settings_model);
+                start = starts.models[chosen];
+                r.noise_start_grade = starts.grades[chosen];
             }
             const NoiseEstimate e =
                 estimate_noise_model(nodes, fs, start, settings_model, curvature ? &*curvature : nullptr);
