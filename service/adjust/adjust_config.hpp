@@ -99,6 +99,10 @@ struct AdjustConfig {
     int max_iterations = 20;
     // Converged when every correction is below this fraction of its standard deviation.
     double convergence_tolerance = 0.01;
+    // A step reuses the design matrix (only the nominal copy is mechanized: a chord step) while
+    // the estimate lies within this many std (its largest component) of where the matrix was
+    // computed; 0: the paper's numerical design matrix at every step (adjustment.cpp, iterate).
+    double design_reuse_std = 3.0;
 
     // Output rate of the trajectory, Hz; 0 = every IMU sample.
     double output_rate_hz = 0.0;

@@ -19,11 +19,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iomanip>
 #include <iterator>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 namespace geotraj::adjust {
 
@@ -58,6 +60,9 @@ struct Linearized {
     NormalSystem system;
     double ltpl = 0.0; // l^T P l at the estimate = v^T P v of the current solution
     int64_t observations = 0;
+    // The corrections since the design matrix (the rows' A, the arcs' J_end) was computed, when
+    // it was at another estimate (a chord step's, iterate); empty: computed at this one.
+    Eigen::VectorXd design_offset;
 };
 
 class Adjuster {
@@ -87,6 +92,13 @@ public:
     // result is zero; the misclosures, the ties' and the priors' are those linearize gives):
     // what a Levenberg-Marquardt trial step is judged by before it is linearized in full.
     double ltpl_at(const Estimate &est) const { return pass(est, true).ltpl; }
+
+    // The linearization at est with the design matrix of `design` and the misclosures, ties and
+    // process noise of a pass of the nominal copy alone: what a chord step (iterate) needs, at
+    // a twentieth of a pass. design_offset is left to the caller.
+    Linearized linearize_with_design(const Estimate &est, const Linearized &design) const {
+        return pass(est, true, &design);
+    }
 
     // The same linearization with the current rejections (no pass over the IMU data).
     void reassemble(const Estimate &est, Linearized &lin) const {
@@ -214,14 +226,31 @@ public:
 
 private:
     // One pass over the IMU data, arc by arc on the threads, and the normal system assembled.
-    Linearized pass(const Estimate &est, bool nominal_only) const {
+    // With `design`, its rows' design matrix and end Jacobians replace the nominal pass's (zero).
+    Linearized pass(const Estimate &est, bool nominal_only, const Linearized *design = nullptr) const {
         const auto t0 = Clock::now();
         PassContext ctx{input_, config_, layout_, rejected_, frozen_};
         ctx.nominal_only = nominal_only;
-        Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0};
+        Linearized lin{std::vector<ArcLinearization>(arcs_.size()), NormalSystem(layout_), 0.0, 0, {}};
         parallel_for(0, layout_.arcs, threads_, [&](int k) {
             check_cancelled();
-            lin.arcs[static_cast<std::size_t>(k)] = linearize_arc(ctx, arcs_[static_cast<std::size_t>(k)], est, k);
+            const auto ku = static_cast<std::size_t>(k);
+            ArcLinearization a = linearize_arc(ctx, arcs_[ku], est, k);
+            if (design != nullptr) {
+                const ArcLinearization &d = design->arcs[ku];
+                if (d.rows.size() != a.rows.size()) {
+                    throw std::logic_error("Adjuster::pass: the design's rows are not the arc's fixes");
+                }
+                for (std::size_t i = 0; i < a.rows.size(); ++i) { // the same fixes in the same order
+                    if (d.rows[i].dgps_index != a.rows[i].dgps_index) {
+                        throw std::logic_error("Adjuster::pass: the design's rows are not the arc's fixes");
+                    }
+                    a.rows[i].A = d.rows[i].A;
+                }
+                a.J_end = d.J_end;
+                accumulate_rows(ctx, a);
+            }
+            lin.arcs[ku] = std::move(a);
         });
         pass_time_ += seconds_since(t0);
         const auto t1 = Clock::now();
@@ -377,12 +406,33 @@ struct IterationResult {
     std::string note;
 };
 
+// The largest correction the undamped normal equations of lin propose, in std.
+double largest_correction_std(const Adjuster &adj, const Linearized &lin) {
+    const NormalSystem::Solution s = adj.solve(lin, 0.0, true);
+    double worst = 0.0;
+    for (int i = 0; i < adj.layout().total(); ++i) {
+        worst = std::max(worst, std::abs(s.dy[i]) / std::max(s.covariance.std(adj.layout(), i), 1e-300));
+    }
+    return worst;
+}
+
 // Gauss-Newton with Levenberg-Marquardt damping: a trial step is kept when it does not
 // increase v^T P v; otherwise lambda grows tenfold and the step is recomputed from the same
 // normal equations. `lin` ends at the final estimate.
-IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int max_iterations, double tolerance) {
+// While the estimate stays within reuse_std of where the design matrix was computed, the steps
+// reuse it and only the nominal copy is mechanized (the chord or simplified Newton method;
+// Dennis & Schnabel 1983 §5.4, Kelley 1995 §5.4): they converge at the rate the matrix differs
+// from the current one, and to where A_0^T P v = 0 instead of A^T P v = 0, a difference of the
+// order of that rate times the residuals; so the least-squares stage ends with the design matrix
+// at its solution (adjust_once). Within a few std the problem is linear to about a percent: after
+// one epoch is rejected from a converged solution, the first step moves it by about 2 std and the
+// next by 1-2 % of that. A reused matrix whose step does not at least halve the one before, or
+// whose step v'Pv rejects, is computed again at the estimate.
+IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int max_iterations, double tolerance,
+                        double reuse_std) {
     IterationResult r;
     double lambda = 0.0;
+    double last_worst = 1e300; // of the step taken before
     const UnknownLayout &layout = adj.layout();
     while (r.iterations < max_iterations) {
         const NormalSystem::Solution sol = adj.solve(lin, lambda, lambda == 0.0);
@@ -391,12 +441,18 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
         const NormalSystem::Solution undamped = lambda == 0.0 ? sol : adj.solve(lin, 0.0, true);
         double worst = 0.0;
         int worst_i = 0;
+        // the trial's distance from where the design matrix was computed, in std
+        const Eigen::VectorXd offset =
+            lin.design_offset.size() > 0 ? Eigen::VectorXd(lin.design_offset + sol.dy) : sol.dy;
+        double drift = 0.0;
         for (int i = 0; i < layout.total(); ++i) {
-            const double ratio = std::abs(undamped.dy[i]) / std::max(undamped.covariance.std(layout, i), 1e-300);
+            const double sd = std::max(undamped.covariance.std(layout, i), 1e-300);
+            const double ratio = std::abs(undamped.dy[i]) / sd;
             if (ratio > worst) {
                 worst = ratio;
                 worst_i = i;
             }
+            drift = std::max(drift, std::abs(offset[i]) / sd);
         }
         if (worst < tolerance && r.iterations > 0) {
             // the step the current normal equations propose is negligible: converged
@@ -404,11 +460,16 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
             return r;
         }
         Estimate trial = adj.corrected(est, sol.dy);
-        // Undamped, a step is mostly taken: linearized at once. Damped (after a step that was
-        // not), it is judged by its v'Pv from the nominal copy alone and linearized in full only
-        // when taken (the same v'Pv: the nominal copy is mechanized alike either way).
+        // Undamped, a step is mostly taken: linearized at once, with the design matrix it was
+        // computed from while that is close. Damped (after a step that was not), it is judged by
+        // its v'Pv from the nominal copy alone and linearized in full only when taken (the same
+        // v'Pv: the nominal copy is mechanized alike either way).
         std::optional<Linearized> trial_lin;
-        if (lambda == 0.0) {
+        const bool reused = lin.design_offset.size() > 0;
+        if (lambda == 0.0 && reuse_std > 0.0 && drift <= reuse_std && !(reused && worst > 0.5 * last_worst)) {
+            trial_lin = adj.linearize_with_design(trial, lin);
+            trial_lin->design_offset = offset;
+        } else if (lambda == 0.0) {
             trial_lin = adj.linearize(trial);
         }
         const double trial_ltpl = trial_lin ? trial_lin->ltpl : adj.ltpl_at(trial);
@@ -433,8 +494,13 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
         }
         if (finite && trial_ltpl <= lin.ltpl * (1.0 + 1e-9) + 1e-12) {
             take();
+            last_worst = worst;
             lambda = lambda > 1e-7 ? lambda / 10.0 : 0.0;
             adj.log(msg.str() + (lambda > 0.0 ? " (damped)" : ""));
+        } else if (reused && lambda == 0.0) {
+            // the step of a reused design matrix: the matrix at the estimate before any damping
+            adj.log(msg.str() + ": rejected, the design matrix computed again");
+            lin = adj.linearize(est);
         } else if (worst < kNoiseFloor) {
             // a step of a few hundredths of a std that does not reduce v'Pv: the iterations
             // have reached the noise of the numerical derivatives
@@ -602,18 +668,60 @@ struct PendingOutput {
     std::vector<TrajectoryEpoch> trajectory; // without
 };
 
+// The settings with the noise model the smoother estimated, for the components the data
+// determined (std below half the value) that differ from the settings by more than a factor
+// of 2 in std; nullopt when there is none.
+std::optional<AdjustConfig> with_estimated_noise(const AdjustConfig &config, const NoiseModel &model,
+                                                 const NoiseModelStd &sd) {
+    AdjustConfig next = config;
+    const NoiseDensities set = noise_densities(config);
+    bool changed = false;
+    const double tau = config.bias_correlation_time_s;
+    for (int g = 0; g <= kGyroBiasWalk; ++g) { // the DGPS error walks are the smoother's alone
+        const auto gu = static_cast<std::size_t>(g);
+        const double q = model.q[gu];
+        if (!(sd.q[gu] < 0.5 * q) || std::abs(std::log(q / set[gu])) < std::log(4.0)) {
+            continue;
+        }
+        changed = true;
+        switch (g) {
+        case kVrw:
+            next.vrw_mps_per_sqrt_s = std::sqrt(q);
+            break;
+        case kArw:
+            next.arw_rad_per_sqrt_s = std::sqrt(q);
+            break;
+        case kAccelBiasWalk:
+            next.accel_bias_instability_mps2 = std::sqrt(q * tau / 2.0);
+            break;
+        default: // kGyroBiasWalk
+            next.gyro_bias_instability_radps = std::sqrt(q * tau / 2.0);
+            break;
+        }
+    }
+    if (!changed) {
+        return std::nullopt; // the same settings again would give the same solution
+    }
+    return next;
+}
+
 // A solution of adjust_once: its result without the trajectory, and what writes that.
 struct Candidate {
     AdjustResult result;
     std::unique_ptr<PendingOutput> output;
     std::optional<NoiseStart> noise_end; // the smoother's last noise estimate (noise_model estimate)
+    // Stopped at a noise estimate of the smoother, which the adjustment is to be run again with
+    // (adjust_once's `readjust`): only its noise model, iterations and times are set.
+    bool superseded = false;
 };
 
 // One solution from the prepared input `in` (prepare_input of `input` with settings that
 // prepare it as `config` would: the grades' presets and the estimated noise model do not
-// change it); sets in's static periods and gyro-bias centre for this config.
+// change it); sets in's static periods and gyro-bias centre for this config. With `readjust`,
+// the smoother stops at a noise estimate when with_estimated_noise, given the quasi-Newton
+// steps' std, would have the adjustment run again with it (Candidate::superseded).
 Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustConfig &config, const ProgressLog &log,
-                      const CancelCheck &cancelled, const NoiseStart *noise_start = nullptr) {
+                      const CancelCheck &cancelled, const NoiseStart *noise_start = nullptr, bool readjust = false) {
     const auto t_start = Clock::now();
     validate(config);
     in.gyro_bias_prior_centre_radps.setZero();
@@ -701,16 +809,18 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
     auto dof_of = [&](const Linearized &l) {
         return std::max<double>(static_cast<double>(l.observations - layout.total()), 1.0);
     };
+    // the design matrix reused where a smoother relinearizes about the solution (iterate)
+    const double reuse_std = config.smoother ? config.design_reuse_std : 0.0;
     auto stage1 = [&](Estimate e) {
         adj.set_frozen(true);
         Linearized l0 = adj.linearize(e);
-        const IterationResult r0 = iterate(adj, e, l0, kStage1Iterations, 0.1);
+        const IterationResult r0 = iterate(adj, e, l0, kStage1Iterations, 0.1, reuse_std);
         adj.set_frozen(false);
         return Start{std::move(e), r0.iterations, l0.ltpl, l0.ltpl / dof_of(l0)};
     };
     auto stage2 = [&](Start s0) {
         Linearized l = adj.linearize(s0.est);
-        IterationResult r = iterate(adj, s0.est, l, config.max_iterations, config.convergence_tolerance);
+        IterationResult r = iterate(adj, s0.est, l, config.max_iterations, config.convergence_tolerance, reuse_std);
         r.iterations += s0.iterations;
         const double fit = l.ltpl / dof_of(l);
         return Attempt{std::move(s0.est), std::move(l), r, s0.ltpl, s0.variance, fit};
@@ -774,7 +884,8 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
     bool reaccepted = false;
     for (int round = 0;; ++round) {
         if (round > 0) {
-            it = iterate(adj, est, lin, config.max_iterations - rejection_iterations, config.convergence_tolerance);
+            it = iterate(adj, est, lin, config.max_iterations - rejection_iterations, config.convergence_tolerance,
+                         reuse_std);
             sum.iterations += it.iterations;
             rejection_iterations += it.iterations;
         }
@@ -853,6 +964,19 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
             it.converged = false;
             break;
         }
+    }
+    if (lin.design_offset.size() > 0) {
+        // The solution reported (its sensor errors, their std): the design matrix at it, and the
+        // paper's full steps from there while they are not negligible (iterate).
+        lin = adj.linearize(est);
+        if (largest_correction_std(adj, lin) >= config.convergence_tolerance) {
+            const IterationResult fin =
+                iterate(adj, est, lin, std::max(1, config.max_iterations - rejection_iterations),
+                        config.convergence_tolerance, 0.0);
+            sum.iterations += fin.iterations;
+            it.converged = it.converged && fin.converged;
+        }
+        cov = adj.solve(lin, 0.0, true).covariance;
     }
 
     // Quality figures
@@ -934,6 +1058,12 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         // The last stage: the trajectory, the residuals, their tests and sigma0 from the
         // smoother about the adjusted solution (smoother.hpp).
         const auto t_smooth = Clock::now();
+        std::function<bool(const NoiseModel &, const NoiseModelStd &)> readjust_with;
+        if (readjust) {
+            readjust_with = [&config](const NoiseModel &m, const NoiseModelStd &sd) {
+                return with_estimated_noise(config, m, sd).has_value();
+            };
+        }
         const SmootherSetup setup{in,
                                   config,
                                   arcs,
@@ -942,8 +1072,21 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
                                   output_interval_us(config),
                                   [&] { adj.check_cancelled(); },
                                   worker_threads(config.threads),
-                                  noise_start};
+                                  noise_start,
+                                  readjust_with};
         SmootherResult sm = smooth_trajectory(setup);
+        if (sm.superseded) {
+            sum.smoother_time_s = seconds_since(t_smooth);
+            sum.noise_iterations = sm.noise_iterations;
+            sum.noise_converged = sm.noise_converged;
+            sum.noise_start = sm.noise_start_grade ? to_string(*sm.noise_start_grade) : "";
+            sum.mechanization_time_s = adj.pass_time();
+            sum.solve_time_s = adj.solve_time();
+            sum.processing_time_s = seconds_since(t_start);
+            result.noise_model = sm.noise;
+            result.noise_model_std = sm.noise_std;
+            return Candidate{std::move(result), nullptr, std::move(sm.noise_end), true};
+        }
         pending->smoothed = std::move(sm.smoothed);
         result.residuals = std::move(sm.residuals);
         sum.observations = sm.observations;
@@ -1085,7 +1228,9 @@ void deliver(Candidate &c, const TrajectorySink &sink) {
                                   p.smoothed.estimate,
                                   output_interval_us(config),
                                   {},
-                                  worker_threads(config.threads)};
+                                  worker_threads(config.threads),
+                                  nullptr,
+                                  {}};
         write_smoothed_trajectory(setup, p.smoothed, emit);
     } else {
         for (const TrajectoryEpoch &e : p.trajectory) {
@@ -1098,54 +1243,22 @@ void deliver(Candidate &c, const TrajectorySink &sink) {
     sum.processing_time_s += sum.output_time_s;
 }
 
-// The settings with the noise model the smoother estimated, for the components the data
-// determined (std below half the value) that differ from the settings by more than a factor
-// of 2 in std; nullopt when there is none.
-std::optional<AdjustConfig> with_estimated_noise(const AdjustConfig &config, const NoiseModel &model,
-                                                 const NoiseModelStd &sd) {
-    AdjustConfig next = config;
-    const NoiseDensities set = noise_densities(config);
-    bool changed = false;
-    const double tau = config.bias_correlation_time_s;
-    for (int g = 0; g <= kGyroBiasWalk; ++g) { // the DGPS error walks are the smoother's alone
-        const auto gu = static_cast<std::size_t>(g);
-        const double q = model.q[gu];
-        if (!(sd.q[gu] < 0.5 * q) || std::abs(std::log(q / set[gu])) < std::log(4.0)) {
-            continue;
-        }
-        changed = true;
-        switch (g) {
-        case kVrw:
-            next.vrw_mps_per_sqrt_s = std::sqrt(q);
-            break;
-        case kArw:
-            next.arw_rad_per_sqrt_s = std::sqrt(q);
-            break;
-        case kAccelBiasWalk:
-            next.accel_bias_instability_mps2 = std::sqrt(q * tau / 2.0);
-            break;
-        default: // kGyroBiasWalk
-            next.gyro_bias_instability_radps = std::sqrt(q * tau / 2.0);
-            break;
-        }
-    }
-    if (!changed) {
-        return std::nullopt; // the same settings again would give the same solution
-    }
-    return next;
-}
-
 Candidate adjust_with_noise_model(const AdjustInput &input, PreparedInput &in, const AdjustConfig &config,
                                   const ProgressLog &log, const CancelCheck &cancelled) {
-    Candidate first = adjust_once(input, in, config, log, cancelled);
-    if (!config.smoother || config.noise_model != NoiseModelMode::Estimate) {
-        return first;
-    }
     // The least-squares stage weighs its continuity ties by the noise model; when the estimated
     // one differs clearly from the settings, adjust again with it, the smoother starting from it.
+    // The first adjustment is then only the nominal of that estimate: its smoother stops at it.
+    const bool estimated = config.smoother && config.noise_model == NoiseModelMode::Estimate;
+    Candidate first = adjust_once(input, in, config, log, cancelled, nullptr, estimated);
+    if (!estimated) {
+        return first;
+    }
     const std::optional<AdjustConfig> next =
         with_estimated_noise(config, first.result.noise_model, first.result.noise_model_std);
     if (!next) {
+        if (first.superseded) { // stopped by this very test on the same model
+            throw std::logic_error("adjust_with_noise_model: a superseded adjustment without a next one");
+        }
         return first;
     }
     if (log) {

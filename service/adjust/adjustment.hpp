@@ -3,13 +3,17 @@
 //
 //  1. input checks, IMU gaps bridged (input_check)
 //  2. arcs (arcs) and initial values per arc (alignment)
-//  3. Gauss-Newton iterations: one lockstep pass over the IMU data per iteration gives the
-//     numerical design matrix and the normal equations (arc_pass), solved with their sparse
+//  3. Gauss-Newton iterations: a lockstep pass over the IMU data gives the numerical design
+//     matrix and the normal equations (arc_pass), solved with their sparse
 //     structure (normal_system); Levenberg-Marquardt damping when a step does not reduce
-//     v^T P v; stop when every correction is below convergence_tolerance of its std
+//     v^T P v; stop when every correction is below convergence_tolerance of its std. Before the
+//     smoother, a step within design_reuse_std of where the design matrix was computed reuses
+//     it, from a pass of the nominal copy alone (a chord step)
 //  4. quality control: w-test of every DGPS epoch, rejection of outliers in rounds, each
 //     followed by new iterations; a-posteriori sigma0 and the global test
-//  5. the smoother (smoother.hpp) about the adjusted solution
+//  5. the smoother (smoother.hpp) about the adjusted solution; with noise_model estimate, when
+//     the estimate differs clearly from the settings the least-squares stage was weighed with,
+//     steps 3-5 again with it (the first smoother stopping at that estimate)
 //  6. an output pass, once, for the solution chosen: the trajectory at the output rate with its
 //     standard deviations, epoch by epoch to a sink (trajectory_sink.hpp) or into the result
 // This is the one code path of `geotraj adjust` and of the geotrajd worker.

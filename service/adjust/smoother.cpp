@@ -823,9 +823,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     const std::array<double, 7> crit_by_dim = critical_values(config.outlier_alpha);
     const std::array<double, 7> gross_by_dim = critical_values(kGrossErrorAlpha);
     for (int pass = 1;; ++pass) {
-        const SmootherSetup current{setup.input,        setup.config,  setup.arcs,
-                                    setup.layout,       est,           setup.output_interval_us,
-                                    setup.check_cancel, setup.threads, nullptr};
+        const SmootherSetup current{
+            setup.input,   setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel,
+            setup.threads, nullptr,      {}};
         nodes.clear(); // the last run's storage, its pages already mapped
         nodes.reserve(node_count_bound(setup));
         arc_start.clear();
@@ -955,6 +955,13 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
             r.noise_iterations += e.iterations;
             r.noise_converged = e.converged;
             r.noise_held = e.held;
+            if (setup.readjust_with && setup.readjust_with(model, e.std)) {
+                r.noise = model;
+                r.noise_std = e.std;
+                r.noise_end = NoiseStart{model, *curvature};
+                r.superseded = true;
+                return r;
+            }
         }
         fs.q = model.q;
         fs.r = model.r;
@@ -1101,9 +1108,16 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
 }
 
 void write_smoothed_trajectory(const SmootherSetup &setup, const SmoothedNodes &smoothed, const TrajectorySink &sink) {
-    const SmootherSetup final_setup{setup.input,        setup.config,      setup.arcs,
-                                    setup.layout,       smoothed.estimate, setup.output_interval_us,
-                                    setup.check_cancel, setup.threads,     nullptr};
+    const SmootherSetup final_setup{setup.input,
+                                    setup.config,
+                                    setup.arcs,
+                                    setup.layout,
+                                    smoothed.estimate,
+                                    setup.output_interval_us,
+                                    setup.check_cancel,
+                                    setup.threads,
+                                    nullptr,
+                                    {}};
     // the per-arc writers each start with a fresh slot; an arc's first epoch in the slot of
     // the one before's last is dropped here, as one writer over all arcs would
     const int64_t interval = setup.output_interval_us;

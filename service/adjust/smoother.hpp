@@ -61,7 +61,7 @@
 // nominal moves with it, and the noise model is estimated again once it has moved by more than
 // its std (a wrong lever arm makes the IMU look noisy: on the real walk, given the README's
 // lever arm, the noise model came out with VRW 1.7 m/s/rt-h and the withheld fixes 0.155 m off;
-// with the lever arm the data show, 0.043 m).
+// with the lever arm the data show, 0.046 m).
 #pragma once
 
 #include "service/adjust/adjust_config.hpp"
@@ -107,6 +107,12 @@ struct SmootherSetup {
     // runs and the first estimate to start from; none: the settings' values, the estimate from
     // them or from the grade's figures the data fit better (best_noise_start).
     const NoiseStart *noise_start = nullptr;
+    // With noise_model estimate: told each noise estimate and its std (the quasi-Newton steps'),
+    // whether the adjustment is to be run again with it (adjustment.cpp: the least-squares stage
+    // was weighed with a noise model the data reject). When it is, the smoother stops there
+    // (SmootherResult::superseded): its further runs, about a nominal that model's adjustment
+    // replaces, would all be done again about the new one.
+    std::function<bool(const NoiseModel &, const NoiseModelStd &)> readjust_with;
 };
 
 // What the output pass needs of a smoother run: the smoothed nodes, the nominal they are
@@ -152,6 +158,10 @@ struct SmootherResult {
     bool lever_arm_moved = false;
     int relinearizations = 0;        // smoother runs, each about the nominal the one before smoothed
     double largest_correction = 0.0; // of the last run, in std: below 0.1 when the runs converged
+    // Stopped at a noise estimate for a new adjustment (SmootherSetup::readjust_with):
+    // of the above only noise, noise_std, noise_iterations, noise_converged, noise_held,
+    // noise_start_grade and noise_end are set.
+    bool superseded = false;
 };
 
 // Throws AdjustError when the smoother cannot run (an innovation covariance that is not

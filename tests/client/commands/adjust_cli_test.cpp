@@ -294,6 +294,10 @@ TEST_F(AdjustCli, FailuresSayWhatAndExit1) {
                            " --set max_iterations=0");
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_EQ(r.err, "geotraj adjust: invalid adjustment settings: max_iterations must be at least 1\n");
+    r = run_geotraj(d, "adjust --imu " + file("imu-errors.txt") + " --gnss " + file("gnss.txt") +
+                           " --set design_reuse_std=-1");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "geotraj adjust: invalid adjustment settings: design_reuse_std must not be negative\n");
 
     // the engine's own errors: no DGPS fix within the IMU data
     const std::string late_gnss = d.write("gnss.txt", "1000 -33.87 151.21 2000 0.05 0.05 0.08\n");

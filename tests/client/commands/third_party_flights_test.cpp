@@ -162,6 +162,86 @@ TEST(ThirdPartyFlights, MemsGroundStartWithDefaults) {
     EXPECT_LE(spans[0].second, 500120.5);
 }
 
+// An epoch of an `adjust --out` CSV: time, position, attitude, position std.
+struct TrajectoryRow {
+    double sow, lat, lon, h, roll, pitch, yaw; // s of week, rad, m, rad
+    Eigen::Vector3d std_ned_m;
+};
+
+std::vector<TrajectoryRow> read_trajectory(const std::string &csv) {
+    std::vector<TrajectoryRow> rows;
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line); // the header
+    while (std::getline(in, line)) {
+        double v[15];
+        std::istringstream ss(line);
+        for (double &x : v) {
+            std::string cell;
+            std::getline(ss, cell, ',');
+            x = std::stod(cell);
+        }
+        rows.push_back({v[2], v[3] * kDeg, v[4] * kDeg, v[5], v[9] * kDeg, v[10] * kDeg, v[11] * kDeg,
+                        Eigen::Vector3d(v[12], v[13], v[14])});
+    }
+    return rows;
+}
+
+// The design matrix reused while the estimate is within design_reuse_std (default 3) of where it
+// was computed (chord steps, only the nominal copy mechanized) against the paper's numerical
+// matrix at every step (design_reuse_std 0), on the MEMS flight whose least-squares stage takes
+// the most steps (a heading search, rejection rounds): the same trajectory, epoch by epoch, to a
+// twentieth of its std (half of what the smoother's relinearizations leave, 0.1 std), and the same
+// sensor errors and noise model to a hundredth of their std (the convergence tolerance).
+TEST(ThirdPartyFlights, DesignMatrixReuseKeepsTheSolution) {
+    const test::TempDir dir;
+    const std::string args = sim_flight_args(dir, "dev-mems-ground", "imu.txt.gz") +
+                             " --gps-week 2350 --set lever_arm_m=-0.30,0.10,-1.20 --out ";
+    const nlohmann::json reuse = adjust_json(dir, args + dir.file("reuse.csv"));
+    const nlohmann::json full = adjust_json(dir, args + dir.file("full.csv") + " --set design_reuse_std=0");
+    ASSERT_FALSE(reuse.empty());
+    ASSERT_FALSE(full.empty());
+    print_run("dev-mems-ground, design matrix reused", reuse);
+    print_run("dev-mems-ground, design matrix at every step", full);
+    std::printf("  mechanization %.2f s reused, %.2f s at every step\n",
+                reuse.at("time_s").at("mechanization").get<double>(),
+                full.at("time_s").at("mechanization").get<double>());
+    const std::vector<TrajectoryRow> a = read_trajectory(dir.file("reuse.csv"));
+    const std::vector<TrajectoryRow> b = read_trajectory(dir.file("full.csv"));
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 100000u);
+    Eigen::Vector3d worst = Eigen::Vector3d::Zero(); // |difference| / std, north east down
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        const nav::Radii r = nav::radii(a[k].lat);
+        const Eigen::Vector3d d((a[k].lat - b[k].lat) * (r.M_m + a[k].h),
+                                (a[k].lon - b[k].lon) * (r.N_m + a[k].h) * std::cos(a[k].lat), b[k].h - a[k].h);
+        worst = worst.cwiseMax(d.cwiseAbs().cwiseQuotient(a[k].std_ned_m));
+    }
+    std::printf("  largest position difference N/E/D %.4f %.4f %.4f std\n", worst.x(), worst.y(), worst.z());
+    EXPECT_LE(worst.maxCoeff(), 0.05);
+    // the sensor errors the least-squares stage reports (its last steps at the full design matrix)
+    const auto &pa = reuse.at("parameters");
+    const auto &pb = full.at("parameters");
+    ASSERT_EQ(pa.size(), pb.size());
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+        const double sd = pa[i].at("std").get<double>();
+        if (sd > 0.0) {
+            EXPECT_LE(std::abs(pa[i].at("value").get<double>() - pb[i].at("value").get<double>()), 0.01 * sd)
+                << pa[i].at("name");
+        }
+    }
+    const auto &ca = reuse.at("noise_model").at("components");
+    const auto &cb = full.at("noise_model").at("components");
+    ASSERT_EQ(ca.size(), cb.size());
+    for (std::size_t i = 0; i < ca.size(); ++i) {
+        const double sd = ca[i].at("std").get<double>();
+        if (sd > 0.0) {
+            EXPECT_LE(std::abs(ca[i].at("value").get<double>() - cb[i].at("value").get<double>()), 0.01 * sd)
+                << ca[i].at("name");
+        }
+    }
+}
+
 // The real walk: the RTK fixes of 408665-408675, 408692-408702 and 408719-408729 s withheld
 // (README "Reference scores"), the trajectory's antenna scored against them. The README gives
 // the lever arm 0, -0.05, 0 m with an ambiguous sign; the solution is given that one and scored
@@ -214,25 +294,7 @@ WalkScore score_walk(const test::TempDir &dir, const std::string &settings, cons
                 j.at("time_s").at("processing").get<double>());
 
     // the antenna of the trajectory at the withheld fixes' times (linear between epochs)
-    struct Row {
-        double sow, lat, lon, h, roll, pitch, yaw;
-    };
-    std::vector<Row> rows;
-    {
-        std::ifstream in(csv);
-        std::string line;
-        std::getline(in, line);
-        while (std::getline(in, line)) {
-            double v[12];
-            std::istringstream ss(line);
-            for (double &x : v) {
-                std::string cell;
-                std::getline(ss, cell, ',');
-                x = std::stod(cell);
-            }
-            rows.push_back({v[2], v[3] * kDeg, v[4] * kDeg, v[5], v[9] * kDeg, v[10] * kDeg, v[11] * kDeg});
-        }
-    }
+    const std::vector<TrajectoryRow> rows = read_trajectory(csv);
     if (rows.size() < 10000u) {
         ADD_FAILURE() << rows.size() << " trajectory rows";
         return score;
@@ -253,7 +315,7 @@ WalkScore score_walk(const test::TempDir &dir, const std::string &settings, cons
         while (k + 2 < rows.size() && rows[k + 1].sow <= f.sow) {
             ++k;
         }
-        const Row &a = rows[k], &b = rows[k + 1];
+        const TrajectoryRow &a = rows[k], &b = rows[k + 1];
         const double w = (f.sow - a.sow) / (b.sow - a.sow);
         const double lat = a.lat + w * (b.lat - a.lat), lon = a.lon + w * (b.lon - a.lon), h = a.h + w * (b.h - a.h);
         const Eigen::Matrix3d C =
