@@ -108,8 +108,16 @@ bool hold_insignificant_scales(const Node &first, Estimate &est, ScaleGroupsHeld
     return any;
 }
 
+// D^-1 Phi D, element by element (Phi_ij u_j / u_i), so that rows of the identity stay exactly
+// that (transition_product's shape).
 ErrorMatrix scaled_transition(const ErrorMatrix &Phi, const ErrorVector &u) {
-    return u.cwiseInverse().asDiagonal() * Phi * u.asDiagonal();
+    ErrorMatrix out;
+    for (int j = 0; j < kErrorStates; ++j) {
+        for (int i = 0; i < kErrorStates; ++i) {
+            out(i, j) = Phi(i, j) == 0.0 ? 0.0 : Phi(i, j) * (u[j] / u[i]);
+        }
+    }
+    return out;
 }
 
 ErrorMatrix scaled_covariance(const ErrorMatrix &Q, const ErrorVector &u) {
@@ -460,26 +468,43 @@ struct NodeBuilder {
     void start(const nav::NavState &) {}
     void sample(const nav::NavState &) {}
     void step(const Step &st) {
-        // over the interval: Phi <- Phi_s Phi, Q <- Phi_s Q Phi_s^T + Q_s, by blocks: the
-        // navigation states and biases (the first 15) move with everything before them and the
-        // scale factors, the scale factors stay, the DGPS errors only decay (error_dynamics.hpp)
-        constexpr int kNb = 15;
-        const auto A = st.Phi.topLeftCorner<kNb, kNb>();
-        Phi.topRightCorner<kNb, 9>() = A * Phi.topRightCorner<kNb, 9>() + st.Phi.topRightCorner<kNb, 9>();
-        Phi.topLeftCorner<kNb, kNb>() = A * Phi.topLeftCorner<kNb, kNb>();
+        // over the interval: Phi <- Phi_s Phi, Q <- Phi_s Q Phi_s^T + Q_s, by blocks
+        // (transition_product's shape): the navigation states (the first 9) move with everything
+        // before the DGPS errors, the biases walk and the scale factors stay (their rows are the
+        // identity's, in Phi_s and so in Phi), the DGPS errors only decay (error_dynamics.hpp).
+        // With Phi_s = [N B S; 0 I 0; 0 0 d I] (N 9 x 9, B 9 x 6 on the biases, S 9 x 6 on the
+        // scale factors) Phi's navigation rows become N Phi_nav + [0 B S 0].
+        constexpr int kNav = kSensorErrorStates, kBias = kDrivenStates - kNav;
+        const auto N = st.Phi.topLeftCorner<kNav, kNav>();
+        const auto B = st.Phi.block<kNav, kBias>(0, kNav);
+        const Eigen::Matrix<double, kNav, kDgpsErrorStates> nav =
+            N * Phi.topLeftCorner<kNav, kDgpsErrorStates>() + st.Phi.topLeftCorner<kNav, kDgpsErrorStates>();
+        Phi.topLeftCorner<kNav, kDgpsErrorStates>() = nav;
+        Phi.topLeftCorner<kNav, kNav>() -= N; // the sum above added N itself to the first block
         const double d = st.Phi(kDgpsErrorStates, kDgpsErrorStates);
         Phi.bottomRightCorner<3, 3>() *= d;
-        static_assert(kNb == kDrivenStates);
+        // q <- A q A^T + q_s with A = [N B; 0 I] on the 15 driven states, q = [q11 q12; q21 q22]:
+        // X = N q11 + B q21 and Y = N q12 + B q22 give A q A^T = [X N^T + Y B^T, Y; Y^T, q22]
+        auto propagate = [&](DrivenMatrix &q, const DrivenMatrix &q_s) {
+            const Eigen::Matrix<double, kNav, kNav> X =
+                N * q.topLeftCorner<kNav, kNav>() + B * q.bottomLeftCorner<kBias, kNav>();
+            const Eigen::Matrix<double, kNav, kBias> Y =
+                N * q.topRightCorner<kNav, kBias>() + B * q.bottomRightCorner<kBias, kBias>();
+            q.topLeftCorner<kNav, kNav>() = X * N.transpose() + Y * B.transpose();
+            q.topRightCorner<kNav, kBias>() = Y;
+            q.bottomLeftCorner<kBias, kNav>() = Y.transpose();
+            q += q_s;
+        };
         for (int g = 0; g <= kGyroBiasWalk; ++g) {
-            DrivenMatrix &q = Q.imu[static_cast<std::size_t>(g)];
-            q = A * q * A.transpose() + st.Q[static_cast<std::size_t>(g)].topLeftCorner<kNb, kNb>();
+            propagate(Q.imu[static_cast<std::size_t>(g)],
+                      st.Q[static_cast<std::size_t>(g)].topLeftCorner<kDrivenStates, kDrivenStates>());
         }
         for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
             Eigen::Matrix3d &q = Q.dgps[static_cast<std::size_t>(g - kDgpsHorizontalWalk)];
             q = d * d * q + st.Q[static_cast<std::size_t>(g)].bottomRightCorner<3, 3>();
         }
         if (st.Q_fixed.any() || Q.fixed.any()) { // bridged samples only: their noise is in the navigation states
-            Q.fixed = A * Q.fixed * A.transpose() + st.Q_fixed.topLeftCorner<kNb, kNb>();
+            propagate(Q.fixed, st.Q_fixed.topLeftCorner<kDrivenStates, kDrivenStates>());
         }
     }
     void node(const WalkNode &w) {

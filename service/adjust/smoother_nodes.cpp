@@ -58,14 +58,27 @@ ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); 
 
 namespace {
 
+// The rows a transition of the nodes' shape moves: the navigation states.
+constexpr int kMoved = kSensorErrorStates;
+// The rows it keeps: the biases (random walks) and the scale factors (constants).
+constexpr int kKept = kDgpsErrorStates - kMoved;
+
 // Throws unless Phi has the nodes' shape (transition_product in smoother_nodes.hpp).
 void require_transition_shape(const ErrorMatrix &Phi) {
-    constexpr int kScales = kDgpsErrorStates - kDrivenStates;
+    // element by element: it runs at every node of every filter and smoother run
     const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
-    const bool shaped = Phi.block<kDrivenStates, 3>(0, kDgpsErrorStates).isZero(0.0) &&
-                        Phi.block<kScales, kErrorStates>(kDrivenStates, 0) ==
-                            ErrorMatrix::Identity().block<kScales, kErrorStates>(kDrivenStates, 0) &&
-                        Phi.bottomRows<3>() == d * ErrorMatrix::Identity().bottomRows<3>();
+    bool shaped = true;
+    for (int j = 0; j < kErrorStates && shaped; ++j) {
+        for (int i = 0; i < kMoved; ++i) {
+            shaped = shaped && (j < kDgpsErrorStates || Phi(i, j) == 0.0);
+        }
+        for (int i = kMoved; i < kDgpsErrorStates; ++i) {
+            shaped = shaped && Phi(i, j) == (i == j ? 1.0 : 0.0);
+        }
+        for (int i = kDgpsErrorStates; i < kErrorStates; ++i) {
+            shaped = shaped && Phi(i, j) == (i == j ? d : 0.0);
+        }
+    }
     if (!shaped) {
         throw std::logic_error("transition_product: a transition not of the error model's shape");
     }
@@ -73,11 +86,9 @@ void require_transition_shape(const ErrorMatrix &Phi) {
 
 // Phi M by the blocks of a Phi of the nodes' shape (not checked here).
 ErrorMatrix shaped_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
-    constexpr int kScales = kDgpsErrorStates - kDrivenStates;
     ErrorMatrix out;
-    out.topRows<kDrivenStates>().noalias() =
-        Phi.topLeftCorner<kDrivenStates, kDgpsErrorStates>() * M.topRows<kDgpsErrorStates>();
-    out.middleRows<kScales>(kDrivenStates) = M.middleRows<kScales>(kDrivenStates);
+    out.topRows<kMoved>().noalias() = Phi.topLeftCorner<kMoved, kDgpsErrorStates>() * M.topRows<kDgpsErrorStates>();
+    out.middleRows<kKept>(kMoved) = M.middleRows<kKept>(kMoved);
     out.bottomRows<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * M.bottomRows<3>();
     return out;
 }

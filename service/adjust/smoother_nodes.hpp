@@ -103,11 +103,12 @@ ErrorMatrix process_noise(const Node &n, const NoiseDensities &q);
 ErrorMatrix symmetric(const ErrorMatrix &P);
 
 // Phi M for a transition of the nodes' shape (NodeBuilder::step in smoother.cpp): the
-// navigation states and biases (the first kDrivenStates) move with everything before the DGPS
-// errors, the scale factors stay, the DGPS errors only decay,
+// navigation states (the first kSensorErrorStates) move with everything before the DGPS
+// errors, the biases (random walks) and the scale factors stay, the DGPS errors only decay
+// (error_dynamics.hpp),
 //   Phi = [A B 0; 0 I 0; 0 0 d I],
-// so that only the first kDrivenStates rows are a product (the rest are M's rows, the last
-// three times d). Throws std::logic_error when Phi is not of that shape.
+// so that only the first kSensorErrorStates rows are a product (the rest are M's rows, the
+// last three times d). Throws std::logic_error when Phi is not of that shape.
 ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M);
 // Phi P Phi^T by the same blocks (= (Phi (Phi P)^T)^T), symmetrized.
 ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P);
