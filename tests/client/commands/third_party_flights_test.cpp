@@ -219,27 +219,20 @@ TEST(ThirdPartyFlights, DesignMatrixReuseKeepsTheSolution) {
     }
     std::printf("  largest position difference N/E/D %.4f %.4f %.4f std\n", worst.x(), worst.y(), worst.z());
     EXPECT_LE(worst.maxCoeff(), 0.05);
+    // each {name, value, std} of list a within a hundredth of its std of b's
+    auto expect_same = [](const nlohmann::json &a, const nlohmann::json &b) {
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            const double sd = a[i].at("std").get<double>();
+            if (sd > 0.0) {
+                EXPECT_LE(std::abs(a[i].at("value").get<double>() - b[i].at("value").get<double>()), 0.01 * sd)
+                    << a[i].at("name");
+            }
+        }
+    };
     // the sensor errors the least-squares stage reports (its last steps at the full design matrix)
-    const auto &pa = reuse.at("parameters");
-    const auto &pb = full.at("parameters");
-    ASSERT_EQ(pa.size(), pb.size());
-    for (std::size_t i = 0; i < pa.size(); ++i) {
-        const double sd = pa[i].at("std").get<double>();
-        if (sd > 0.0) {
-            EXPECT_LE(std::abs(pa[i].at("value").get<double>() - pb[i].at("value").get<double>()), 0.01 * sd)
-                << pa[i].at("name");
-        }
-    }
-    const auto &ca = reuse.at("noise_model").at("components");
-    const auto &cb = full.at("noise_model").at("components");
-    ASSERT_EQ(ca.size(), cb.size());
-    for (std::size_t i = 0; i < ca.size(); ++i) {
-        const double sd = ca[i].at("std").get<double>();
-        if (sd > 0.0) {
-            EXPECT_LE(std::abs(ca[i].at("value").get<double>() - cb[i].at("value").get<double>()), 0.01 * sd)
-                << ca[i].at("name");
-        }
-    }
+    expect_same(reuse.at("parameters"), full.at("parameters"));
+    expect_same(reuse.at("noise_model").at("components"), full.at("noise_model").at("components"));
 }
 
 // The real walk: the RTK fixes of 408665-408675, 408692-408702 and 408719-408729 s withheld
