@@ -406,14 +406,28 @@ struct IterationResult {
     std::string note;
 };
 
+// The largest |v_i| / std_i of a vector over the unknowns, and its index.
+struct LargestRatio {
+    double ratio = 0.0;
+    int index = 0;
+};
+
+LargestRatio largest_in_std(const UnknownLayout &layout, const Eigen::VectorXd &v,
+                            const NormalSystem::Covariance &cov) {
+    LargestRatio r;
+    for (int i = 0; i < layout.total(); ++i) {
+        const double ratio = std::abs(v[i]) / std::max(cov.std(layout, i), 1e-300);
+        if (ratio > r.ratio) {
+            r = {ratio, i};
+        }
+    }
+    return r;
+}
+
 // The largest correction the undamped normal equations of lin propose, in std.
 double largest_correction_std(const Adjuster &adj, const Linearized &lin) {
     const NormalSystem::Solution s = adj.solve(lin, 0.0, true);
-    double worst = 0.0;
-    for (int i = 0; i < adj.layout().total(); ++i) {
-        worst = std::max(worst, std::abs(s.dy[i]) / std::max(s.covariance.std(adj.layout(), i), 1e-300));
-    }
-    return worst;
+    return largest_in_std(adj.layout(), s.dy, s.covariance).ratio;
 }
 
 // Gauss-Newton with Levenberg-Marquardt damping: a trial step is kept when it does not
@@ -439,21 +453,13 @@ IterationResult iterate(const Adjuster &adj, Estimate &est, Linearized &lin, int
         // The stop test on the undamped quantities: a damped step and the damped covariance are
         // both shrunk by about 1/(1 + lambda), and their ratio would stop the iterations early.
         const NormalSystem::Solution undamped = lambda == 0.0 ? sol : adj.solve(lin, 0.0, true);
-        double worst = 0.0;
-        int worst_i = 0;
+        const LargestRatio largest = largest_in_std(layout, undamped.dy, undamped.covariance);
+        const double worst = largest.ratio;
+        const int worst_i = largest.index;
         // the trial's distance from where the design matrix was computed, in std
         const Eigen::VectorXd offset =
             lin.design_offset.size() > 0 ? Eigen::VectorXd(lin.design_offset + sol.dy) : sol.dy;
-        double drift = 0.0;
-        for (int i = 0; i < layout.total(); ++i) {
-            const double sd = std::max(undamped.covariance.std(layout, i), 1e-300);
-            const double ratio = std::abs(undamped.dy[i]) / sd;
-            if (ratio > worst) {
-                worst = ratio;
-                worst_i = i;
-            }
-            drift = std::max(drift, std::abs(offset[i]) / sd);
-        }
+        const double drift = largest_in_std(layout, offset, undamped.covariance).ratio;
         if (worst < tolerance && r.iterations > 0) {
             // the step the current normal equations propose is negligible: converged
             r.converged = true;
