@@ -29,25 +29,29 @@ ErrorTransition error_transition(const NominalStep &s, double dgps_tau_s) {
     F.block<3, 3>(kDgpsErrorStates, kDgpsErrorStates).diagonal().setConstant(-1.0 / dgps_tau_s);
     const ErrorMatrix Fh = F * s.h_s;
     ErrorTransition t;
-    t.Phi = ErrorMatrix::Identity() + Fh + 0.5 * Fh * Fh;
+    t.Phi = ErrorMatrix::Identity() + Fh;
+    // (F h)^2 by F's blocks: the sensor errors' rows of F are zero and the navigation states do
+    // not see the DGPS errors, so the navigation rows are F_nn F_n* (F_nn its first 9 x 9) and
+    // the DGPS block is the square of its diagonal
+    constexpr int kNav = kSensorErrorStates;
+    t.Phi.topLeftCorner<kNav, kDgpsErrorStates>().noalias() +=
+        0.5 * Fh.topLeftCorner<kNav, kNav>() * Fh.topLeftCorner<kNav, kDgpsErrorStates>();
+    t.Phi.bottomRightCorner<3, 3>().diagonal().array() +=
+        0.5 * Fh(kDgpsErrorStates, kDgpsErrorStates) * Fh(kDgpsErrorStates, kDgpsErrorStates);
     // The IMU groups drive three states each and reach the first 15 (navigation and biases):
     // Phi G G^T Phi^T with G G^T the identity on the group's states.
     constexpr std::array<int, 4> first_row = {3, 6, 9, 12};
     for (int g = 0; g <= kGyroBiasWalk; ++g) {
         const int r = first_row[static_cast<std::size_t>(g)];
-        const Eigen::Matrix<double, 15, 3> PhiG = t.Phi.block<15, 3>(0, r);
-        ErrorMatrix &Q = t.Q[static_cast<std::size_t>(g)];
-        Q.setZero();
-        Q.topLeftCorner<15, 15>() = 0.5 * s.h_s * PhiG * PhiG.transpose();
+        const Eigen::Matrix<double, kDrivenStates, 3> PhiG = t.Phi.block<kDrivenStates, 3>(0, r);
+        DrivenMatrix &Q = t.Q.imu[static_cast<std::size_t>(g)];
+        Q.noalias() = 0.5 * s.h_s * PhiG * PhiG.transpose();
         Q.block<3, 3>(r, r).diagonal().array() += 0.5 * s.h_s;
     }
     // The DGPS error walks drive their own states, which decay and couple to nothing.
     const double d = t.Phi(kDgpsErrorStates, kDgpsErrorStates), per_density = 0.5 * s.h_s * (d * d + 1.0);
-    for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
-        t.Q[static_cast<std::size_t>(g)].setZero();
-    }
-    t.Q[kDgpsHorizontalWalk].block<2, 2>(kDgpsErrorStates, kDgpsErrorStates).diagonal().setConstant(per_density);
-    t.Q[kDgpsVerticalWalk](kDgpsErrorStates + 2, kDgpsErrorStates + 2) = per_density;
+    t.Q.dgps[0].topLeftCorner<2, 2>().diagonal().setConstant(per_density);
+    t.Q.dgps[1](2, 2) = per_density;
     return t;
 }
 

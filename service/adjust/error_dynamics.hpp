@@ -81,10 +81,33 @@ struct NominalStep {
     double radius_m = 6.371e6; // sqrt(M N) + h
 };
 
+// The states the IMU noise reaches: the navigation states and the biases.
+inline constexpr int kDrivenStates = 15;
+using DrivenMatrix = Eigen::Matrix<double, kDrivenStates, kDrivenStates>;
+
+// The process noise of a step or of an interval between the smoother's nodes, per unit
+// density of each group, in the blocks it can reach: the IMU groups the first 15 states, each
+// DGPS error walk only the three DGPS states (which couple to nothing); the scale factors have
+// none. A quarter of the full matrices, and the walks, the filter, the smoother and the noise
+// estimation stream through them.
+struct IntervalNoise {
+    std::array<DrivenMatrix, 4> imu;           // kVrw .. kGyroBiasWalk
+    std::array<Eigen::Matrix3d, 2> dgps;       // kDgpsHorizontalWalk, kDgpsVerticalWalk
+    DrivenMatrix fixed = DrivenMatrix::Zero(); // bridged IMU samples; the prior after a break
+    IntervalNoise() {
+        for (DrivenMatrix &m : imu) {
+            m.setZero();
+        }
+        for (Eigen::Matrix3d &m : dgps) {
+            m.setZero();
+        }
+    }
+};
+
 // The transition and the noise of each group over one step.
 struct ErrorTransition {
     ErrorMatrix Phi = ErrorMatrix::Identity();
-    std::array<ErrorMatrix, kNoiseGroups> Q; // per unit density
+    IntervalNoise Q; // per unit density (no fixed part)
 };
 
 // Phi = I + F h + (F h)^2 / 2, Q_g = (Phi G_g G_g^T Phi^T + G_g G_g^T) h / 2 (Groves eq. 3.33,

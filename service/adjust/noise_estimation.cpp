@@ -4,12 +4,9 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstddef>
-#include <exception>
 #include <stdexcept>
-#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -18,7 +15,7 @@ namespace geotraj::adjust {
 namespace {
 
 constexpr int kComponents = kNoiseGroups + kDgpsGroups;
-using Params = Eigen::Matrix<double, kComponents, 1>;
+using Params = NoiseGradient;
 using ParamMatrix = Eigen::Matrix<double, kComponents, kComponents>;
 
 const double kPriorSigma = std::log(1000.0);
@@ -61,143 +58,81 @@ Params to_params(const NoiseModel &m) {
     return phi;
 }
 
-struct Score {
-    double log_likelihood = 0.0;
-    Params gradient = Params::Zero();
-    std::array<int64_t, kDgpsGroups> r_count{};
-};
-
-// The terms of nodes [begin, end) of the gradient below (the DGPS errors' prior aside).
-Score score_terms(const std::vector<Node> &nodes, std::size_t begin, std::size_t end, const NoiseModel &m) {
-    Score s;
-    for (std::size_t k = begin; k < end; ++k) {
+// ln L of the filter's innovations and its gradient in phi (noise_estimation.hpp), by one
+// backward pass over the innovations: the disturbance smoother (de Jong 1989; Koopman 1993;
+// Durbin & Koopman 2012 §4.5) in the form of the fast state smoother's recursions (Durbin &
+// Koopman eq. 4.44 and 4.69), which carries r_k = P_p^-1 (z_s - z_p) and
+// N_k = P_p^-1 (P_p - P_s) P_p^-1 back without a factorization of P_p or the smoothed moments:
+// at each observation (the filter's sequential updates, gain K, L = I - K H)
+//   u = S^-1 nu - K^T r,   r <- H^T u + r,   N <- H^T (S^-1 + K^T N K) H + L^T N L,
+// where u and K^T N K (taken before the update) give the smoothed residual e = R u and
+// Var(e | all) = R - R (S^-1 + K^T N K) R; across a transition r <- Phi^T r, N <- Phi^T N Phi.
+// In phi = ln theta, with U_g a group's noise per unit density over the interval to node k,
+//   d ln L / d phi_qg = 1/2 q_g sum_k [r_k^T U_gk r_k - tr(U_gk N_k)],
+//   d ln L / d phi_rg = 1/2 sum_i [(e_i^2 + Var(e_i)) / R_i - 1] = 1/2 sum_i R_i [u_i^2 - (S^-1 + K^T N K)_ii]:
+// no inverse of Q and no difference of smoothed moments (with those the score of a small walk
+// is lost in the rounding). Leaves the nodes filtered, not smoothed.
+NoiseScore score(std::vector<Node> &nodes, const FilterSettings &fs, std::vector<Innovation> &innovations) {
+    NoiseScore s;
+    s.log_likelihood = filter_nodes(nodes, fs, innovations);
+    ErrorVector r = ErrorVector::Zero();
+    ErrorMatrix N = ErrorMatrix::Zero();
+    std::size_t next = innovations.size();
+    for (std::size_t k = nodes.size(); k-- > 0;) {
         const Node &n = nodes[k];
-        for (const Observation &o : n.obs) {
-            if (o.rejected) {
-                continue;
-            }
-            const Eigen::VectorXd e = o.y.head(o.dim) - o.H.topRows(o.dim) * n.z_s;
-            for (int i = 0; i < o.dim; ++i) {
-                const double c = o.H.row(i).dot(n.P_s * o.H.row(i).transpose());
+        for (; next > 0 && innovations[next - 1].node == k; --next) {
+            const Innovation &in = innovations[next - 1];
+            const Observation &o = n.obs[in.obs];
+            const int d = o.dim;
+            const auto H = o.H.topRows(d);
+            const Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6> NK = N * in.K;
+            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> M = in.S_inv + in.K.transpose() * NK;
+            const ObservationVector u = in.S_inv * in.nu - in.K.transpose() * r;
+            for (int i = 0; i < d; ++i) {
                 const int g = variance_group(o, i);
                 if (g >= kHorizontalNotFixed) {
                     continue; // held (noise_model.hpp): not-fixed fixes, zero-velocity updates
                 }
-                const double r = m.r[static_cast<std::size_t>(g)];
-                // in phi = ln r: r d/dr
-                s.gradient[kNoiseGroups + g] += 0.5 * ((e[i] * e[i] + c) / (r * o.var[i]) - 1.0);
+                s.gradient[kNoiseGroups + g] += 0.5 * in.var[i] * (u[i] * u[i] - M(i, i));
                 ++s.r_count[static_cast<std::size_t>(g)];
             }
+            // L^T N L = N - H^T (N K)^T - (N K) H + H^T K^T N K H
+            const Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6> HtM = H.transpose() * M;
+            N += HtM * H - H.transpose() * NK.transpose() - NK * H;
+            r += H.transpose() * u;
         }
-        if (k == 0 || n.kind != NodeKind::Step) {
-            continue; // joins carry no noise, a break's prior is not a noise
-        }
-        // The disturbance smoother (de Jong 1989; Koopman 1993): E[w | all] = Q r and
-        // Var[w | all] = Q - Q N Q with r = P_p^-1 (z_s - z_p), N = P_p^-1 (P_p - P_s) P_p^-1
-        // at the node the interval ends in, so that the term above becomes
-        //   d ln L / d q_g = 1/2 (r^T U_g r - tr(U_g N)).
-        // No inverse of Q and no difference of the smoothed moments of w: with Q^-1 and E the
-        // score of a small walk is lost in the rounding of E (it came out with the wrong sign).
-        const Eigen::LDLT<ErrorMatrix> ldlt(n.P_p);
-        const ErrorVector r = ldlt.solve(n.z_s - n.z_p);
-        const ErrorMatrix A = ldlt.solve(n.P_p - n.P_s);
-        const ErrorMatrix N = ldlt.solve(A.transpose());
-        // in phi = ln q: q d/dq; each group's U only in the states it drives (IntervalNoise)
-        const auto r_driven = r.head<kDrivenStates>();
-        const auto N_driven = N.topLeftCorner<kDrivenStates, kDrivenStates>();
-        for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
-            const auto gu = static_cast<std::size_t>(g);
-            const DrivenMatrix &U = n.Q.imu[gu];
-            s.gradient[g] += 0.5 * m.q[gu] * (r_driven.dot(U * r_driven) - U.cwiseProduct(N_driven).sum());
-        }
-        const auto r_dgps = r.tail<3>();
-        const auto N_dgps = N.bottomRightCorner<3, 3>();
-        for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
-            const auto gu = static_cast<std::size_t>(g);
-            const Eigen::Matrix3d &U = n.Q.dgps[gu - kDgpsHorizontalWalk];
-            s.gradient[g] += 0.5 * m.q[gu] * (r_dgps.dot(U * r_dgps) - U.cwiseProduct(N_dgps).sum());
-        }
-    }
-    return s;
-}
-
-// Smooths the filtered nodes (smooth_nodes) and returns ln L and its gradient in phi with
-// model m. The nodes' terms are summed in fixed blocks, so that the sum does not depend on the
-// threads; with more than one thread, a second thread takes each block's terms as soon as the
-// backward pass has left it behind, beside the pass rather than after it, and the pass's thread
-// takes what is left once it is done (the blocks claimed last to first from one counter).
-Score smooth_and_score(std::vector<Node> &nodes, const NoiseModel &m, double log_likelihood, double dgps_tau_s,
-                       int threads) {
-    constexpr std::size_t kBlock = 64;
-    const std::size_t blocks = (nodes.size() + kBlock - 1) / kBlock;
-    std::vector<Score> parts(blocks);
-    auto block_terms = [&](std::size_t b) {
-        parts[b] = score_terms(nodes, b * kBlock, std::min(nodes.size(), (b + 1) * kBlock), m);
-    };
-    if (threads > 1) {
-        std::atomic<std::size_t> smoothed_from{nodes.size()};
-        std::atomic<std::ptrdiff_t> next_block{static_cast<std::ptrdiff_t>(blocks) - 1};
-        std::atomic<bool> aborted{false};
-        // claims blocks, last to first, until none is left; `wait`: each once the pass has left it
-        auto take_blocks = [&](bool wait) {
-            for (std::ptrdiff_t b = next_block.fetch_sub(1); b >= 0; b = next_block.fetch_sub(1)) {
-                const std::size_t first = static_cast<std::size_t>(b) * kBlock;
-                for (std::size_t at = smoothed_from.load(std::memory_order_acquire); wait && at > first;
-                     at = smoothed_from.load(std::memory_order_acquire)) {
-                    if (aborted.load()) {
-                        return;
-                    }
-                    smoothed_from.wait(at, std::memory_order_acquire);
-                }
-                block_terms(static_cast<std::size_t>(b));
+        if (k == 0) {
+            // the DGPS errors' prior at the first node is their stationary variance, q tau / 2:
+            // in phi = ln q, 1/2 (E[e0^2] / var - 1) per state, with z_s = z_p + P_p r and
+            // P_s = P_p - P_p N P_p
+            const Eigen::Vector3d var = dgps_prior_variance(fs.q, fs.dgps_tau_s);
+            for (int i = 0; i < 3; ++i) {
+                const int j = kDgpsErrorStates + i;
+                const double z_s = n.z_p[j] + n.P_p.row(j).dot(r);
+                const double P_s = n.P_p(j, j) - n.P_p.row(j).dot(N * n.P_p.col(j));
+                s.gradient[i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk] += 0.5 * ((z_s * z_s + P_s) / var[i] - 1.0);
             }
-        };
-        std::exception_ptr failure;
-        std::thread terms([&] {
-            try {
-                take_blocks(true);
-            } catch (...) {
-                failure = std::current_exception();
+            break;
+        }
+        if (n.kind == NodeKind::Step) { // joins carry no noise, a break's prior is not a noise
+            // each group's U only in the states it drives (IntervalNoise)
+            const auto r_driven = r.head<kDrivenStates>();
+            const auto N_driven = N.topLeftCorner<kDrivenStates, kDrivenStates>();
+            for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
+                const auto gu = static_cast<std::size_t>(g);
+                const DrivenMatrix &U = n.Q.imu[gu];
+                s.gradient[g] += 0.5 * fs.q[gu] * (r_driven.dot(U * r_driven) - U.cwiseProduct(N_driven).sum());
             }
-        });
-        try {
-            smooth_nodes(nodes, &smoothed_from, kBlock);
-        } catch (...) {
-            aborted.store(true); // the terms thread stops at its next wait
-            smoothed_from.store(0, std::memory_order_release);
-            smoothed_from.notify_all();
-            terms.join();
-            throw;
+            const auto r_dgps = r.tail<3>();
+            const auto N_dgps = N.bottomRightCorner<3, 3>();
+            for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
+                const auto gu = static_cast<std::size_t>(g);
+                const Eigen::Matrix3d &U = n.Q.dgps[gu - kDgpsHorizontalWalk];
+                s.gradient[g] += 0.5 * fs.q[gu] * (r_dgps.dot(U * r_dgps) - U.cwiseProduct(N_dgps).sum());
+            }
         }
-        take_blocks(false);
-        terms.join();
-        if (failure) {
-            std::rethrow_exception(failure);
-        }
-    } else {
-        smooth_nodes(nodes);
-        for (std::size_t b = 0; b < blocks; ++b) {
-            block_terms(b);
-        }
-    }
-    Score s;
-    s.log_likelihood = log_likelihood;
-    {
-        // the DGPS errors' prior at the first node is their stationary variance, q tau / 2:
-        // in phi = ln q, 1/2 (E[e0^2] / var - 1) per state
-        const Node &n = nodes.front();
-        const Eigen::Vector3d var = dgps_prior_variance(m.q, dgps_tau_s);
-        for (int i = 0; i < 3; ++i) {
-            const int j = kDgpsErrorStates + i;
-            const double e2 = n.z_s[j] * n.z_s[j] + n.P_s(j, j);
-            s.gradient[i < 2 ? kDgpsHorizontalWalk : kDgpsVerticalWalk] += 0.5 * (e2 / var[i] - 1.0);
-        }
-    }
-    for (const Score &p : parts) {
-        s.gradient += p.gradient;
-        for (std::size_t g = 0; g < s.r_count.size(); ++g) {
-            s.r_count[g] += p.r_count[g];
-        }
+        r = n.Phi.transpose() * r;
+        N = back_propagated_information(n.Phi, N);
     }
     return s;
 }
@@ -227,19 +162,19 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
     }
     // objective f = -ln L - ln prior (to be minimized) and its gradient at phi (zero in the held
     // components)
-    auto evaluate = [&](const Params &phi, double &f, Params &grad, Score &sc) {
+    std::vector<Innovation> innovations;
+    auto evaluate = [&](const Params &phi, double &f, Params &grad, NoiseScore &sc) {
         const NoiseModel m = to_model(phi);
         fs.q = m.q;
         fs.r = m.r;
-        const double ll = filter_nodes(nodes, fs);
-        sc = smooth_and_score(nodes, m, ll, fs.dgps_tau_s, fs.threads);
-        f = objective(ll, phi, phi0, mask);
+        sc = score(nodes, fs, innovations);
+        f = objective(sc.log_likelihood, phi, phi0, mask);
         grad = (-sc.gradient + kPriorWeight * (phi - phi0)).cwiseProduct(mask);
     };
     Run out;
     Params phi = to_params(start), grad;
     double f = 0.0;
-    Score sc;
+    NoiseScore sc;
     evaluate(phi, f, grad, sc);
     // The curvature by differences of the exact gradient (the complete-data information would
     // overstate it by the information the states do not carry), made positive definite; zero in
@@ -253,7 +188,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
             }
             Params p = at, g;
             double fj = 0.0;
-            Score sj;
+            NoiseScore sj;
             p[j] += kDifferenceStep;
             evaluate(p, fj, g, sj);
             H.col(j) = (g - grad_at) / kDifferenceStep;
@@ -287,7 +222,7 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
         // backtracking until the Armijo condition holds
         double alpha = 1.0, f_new = 0.0;
         Params phi_new, grad_new;
-        Score sc_new;
+        NoiseScore sc_new;
         bool accepted = false;
         for (int trial = 0; trial < 12; ++trial) {
             phi_new = phi + alpha * step;
@@ -346,6 +281,11 @@ Run estimate_free(std::vector<Node> &nodes, const FilterSettings &settings, cons
 }
 
 } // namespace
+
+NoiseScore noise_score(std::vector<Node> &nodes, const FilterSettings &settings) {
+    std::vector<Innovation> innovations;
+    return score(nodes, settings, innovations);
+}
 
 NoiseEstimate estimate_noise_model(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &start,
                                    const NoiseModel &centre, const NoiseCurvature *start_curvature) {

@@ -1,5 +1,6 @@
 // The noise model from the data: variance component estimation over the smoother's nodes
-// (smoother_nodes.hpp), each step a filter and smoother run with the current variances.
+// (smoother_nodes.hpp), each step a filter run with the current variances and one backward
+// pass over its innovations.
 //
 // The unknowns are the densities of the six noise groups (error_dynamics.hpp: VRW^2, ARW^2,
 // the accelerometer and gyro bias random walks, the horizontal and vertical DGPS error walks)
@@ -10,10 +11,12 @@
 // sigma) that keeps components the flight does not excite where the settings put them:
 //   maximize  ln L(phi) - |phi - phi_0|^2 / (2 s^2),   s = ln 1000,
 // by quasi-Newton steps (BFGS with a backtracking line search; Nocedal & Wright 2006,
-// alg. 6.1, 3.1). The gradient is exact and costs one smoother pass, by Fisher's identity
+// alg. 6.1, 3.1). The gradient is exact and costs one backward pass, by Fisher's identity
 // (the score of the marginal likelihood is the expected complete-data score; Shumway &
 // Stoffer 1982, eq. 12 and 13) in the disturbance smoother's form (de Jong 1989; Koopman
-// 1993), which needs neither Q^-1 nor a difference of the smoothed moments of the noise:
+// 1993; noise_score), which needs neither Q^-1 nor a difference of the smoothed moments of the
+// noise, nor the smoothed states: r_k and N_k below come from the fast state smoother's
+// recursions (Durbin & Koopman 2012 eq. 4.44, 4.69):
 //   d ln L / d q_g = 1/2 sum_k [r_k^T U_gk r_k - tr(U_gk N_k)],
 //     r_k = P_p^-1 (z_s - z_p), N_k = P_p^-1 (P_p - P_s) P_p^-1 at the node interval k ends in,
 //     U_gk the noise of group g per unit density over interval k,
@@ -51,6 +54,18 @@ namespace geotraj::adjust {
 // The inverse curvature of the objective in phi (the noise groups, then the DGPS factors).
 using NoiseCurvature = Eigen::Matrix<double, kNoiseGroups + kDgpsGroups, kNoiseGroups + kDgpsGroups>;
 
+// ln L of the nodes' innovations (filter_nodes) with the settings' q and r, its gradient in
+// phi = ln theta (the noise groups, then the DGPS factors; the not-fixed and zero-velocity
+// factors, which are held, zero) and the DGPS components per group it counted. Leaves the nodes
+// filtered, not smoothed.
+using NoiseGradient = Eigen::Matrix<double, kNoiseGroups + kDgpsGroups, 1>;
+struct NoiseScore {
+    double log_likelihood = 0.0;
+    NoiseGradient gradient = NoiseGradient::Zero();
+    std::array<int64_t, kDgpsGroups> r_count{};
+};
+NoiseScore noise_score(std::vector<Node> &nodes, const FilterSettings &settings);
+
 struct NoiseEstimate {
     NoiseModel model;
     NoiseModelStd std;
@@ -65,9 +80,9 @@ struct NoiseEstimate {
 
 // Estimates the noise model starting from `start`, with the prior about `centre` (the
 // settings' values). `settings` gives the state prior and the innovation test of the filter
-// runs; its q and r are replaced. Leaves the nodes filtered and smoothed with one of the models
-// it tried (the last of the model selection's): filter and smooth them again with the estimate
-// before they are used.
+// runs; its q and r are replaced. Leaves the nodes filtered with one of the models it tried
+// (the last of the model selection's): filter and smooth them again with the estimate before
+// they are used.
 // `start_curvature`, when given, is the first inverse curvature of the quasi-Newton steps
 // (an earlier estimate's full_inverse_curvature). The std in the result are the quasi-Newton
 // steps' (their inverse curvature is built up by the steps): noise_model_std gives those of the
@@ -87,8 +102,8 @@ std::size_t best_noise_start(std::vector<Node> &nodes, const FilterSettings &set
 
 // The std of `model`, an estimate of estimate_noise_model whose selection held the groups
 // `held`: std(theta) = theta std(phi) from the inverse of the objective's curvature at it, taken
-// by differences of the exact gradient. Leaves the nodes filtered and smoothed with a model a
-// difference step away: filter and smooth them again before they are used.
+// by differences of the exact gradient. Leaves the nodes filtered with a model a difference
+// step away: filter and smooth them again before they are used.
 NoiseModelStd noise_model_std(std::vector<Node> &nodes, const FilterSettings &settings, const NoiseModel &model,
                               const NoiseModel &centre, const std::array<bool, kNoiseGroups> &held);
 

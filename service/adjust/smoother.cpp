@@ -120,17 +120,26 @@ ErrorMatrix scaled_transition(const ErrorMatrix &Phi, const ErrorVector &u) {
     return out;
 }
 
-ErrorMatrix scaled_covariance(const ErrorMatrix &Q, const ErrorVector &u) {
-    const ErrorVector inv = u.cwiseInverse();
-    return inv.asDiagonal() * Q * inv.asDiagonal();
+// D^-1 Q D^-1 for each block of a step's noise.
+IntervalNoise scaled_noise(const IntervalNoise &Q, const ErrorVector &u) {
+    const Eigen::Matrix<double, kDrivenStates, 1> driven = u.head<kDrivenStates>().cwiseInverse();
+    const Eigen::Vector3d dgps = u.tail<3>().cwiseInverse();
+    IntervalNoise out;
+    for (std::size_t g = 0; g < Q.imu.size(); ++g) {
+        out.imu[g] = driven.asDiagonal() * Q.imu[g] * driven.asDiagonal();
+    }
+    for (std::size_t g = 0; g < Q.dgps.size(); ++g) {
+        out.dgps[g] = dgps.asDiagonal() * Q.dgps[g] * dgps.asDiagonal();
+    }
+    out.fixed = driven.asDiagonal() * Q.fixed * driven.asDiagonal();
+    return out;
 }
 
 // One propagation step of the walk, in scaled units.
 struct Step {
     int64_t end_utime = 0;
     ErrorMatrix Phi;
-    std::array<ErrorMatrix, kNoiseGroups> Q;
-    ErrorMatrix Q_fixed;
+    IntervalNoise Q; // the fixed part: the bridged samples'
 };
 
 // What a walk reports at a node.
@@ -295,7 +304,7 @@ template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::
     RestRates rest;
     std::optional<RestRates> rest_done;
     Eigen::Vector3d f_dt = Eigen::Vector3d::Zero(), dv_b = Eigen::Vector3d::Zero(), dth_b = dv_b;
-    ErrorMatrix Q_bridge = ErrorMatrix::Zero();
+    DrivenMatrix Q_bridge = DrivenMatrix::Zero();
     for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
         const nav::ImuSample &sample = imu[i];
         nav::mechanize(ins, sample, errors, s.config.scheme);
@@ -357,14 +366,12 @@ template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::
             ns.gravity_mps2 = nav::normal_gravity(ins.nav.pos.lat_rad, ins.nav.pos.h_m);
             const nav::Radii r = nav::radii(ins.nav.pos.lat_rad);
             ns.radius_m = std::sqrt(r.M_m * r.N_m) + ins.nav.pos.h_m;
-            const ErrorTransition t = error_transition(ns, s.config.dgps_correlation_time_s);
+            ErrorTransition t = error_transition(ns, s.config.dgps_correlation_time_s);
+            t.Q.fixed = Q_bridge;
             Step st;
             st.end_utime = sample.utime;
             st.Phi = scaled_transition(t.Phi, u);
-            for (int g = 0; g < kNoiseGroups; ++g) {
-                st.Q[static_cast<std::size_t>(g)] = scaled_covariance(t.Q[static_cast<std::size_t>(g)], u);
-            }
-            st.Q_fixed = scaled_covariance(Q_bridge, u);
+            st.Q = scaled_noise(t.Q, u);
             v.step(st);
             step_h = 0.0;
             f_dt.setZero();
@@ -495,16 +502,14 @@ struct NodeBuilder {
             q.bottomLeftCorner<kBias, kNav>() = Y.transpose();
             q += q_s;
         };
-        for (int g = 0; g <= kGyroBiasWalk; ++g) {
-            propagate(Q.imu[static_cast<std::size_t>(g)],
-                      st.Q[static_cast<std::size_t>(g)].topLeftCorner<kDrivenStates, kDrivenStates>());
+        for (std::size_t g = 0; g < Q.imu.size(); ++g) {
+            propagate(Q.imu[g], st.Q.imu[g]);
         }
-        for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
-            Eigen::Matrix3d &q = Q.dgps[static_cast<std::size_t>(g - kDgpsHorizontalWalk)];
-            q = d * d * q + st.Q[static_cast<std::size_t>(g)].bottomRightCorner<3, 3>();
+        for (std::size_t g = 0; g < Q.dgps.size(); ++g) {
+            Q.dgps[g] = d * d * Q.dgps[g] + st.Q.dgps[g];
         }
-        if (st.Q_fixed.any() || Q.fixed.any()) { // bridged samples only: their noise is in the navigation states
-            propagate(Q.fixed, st.Q_fixed.topLeftCorner<kDrivenStates, kDrivenStates>());
+        if (st.Q.fixed.any() || Q.fixed.any()) { // bridged samples only: their noise is in the navigation states
+            propagate(Q.fixed, st.Q.fixed);
         }
     }
     void node(const WalkNode &w) {
@@ -619,7 +624,7 @@ struct OutputWriter {
         t[0] = from.utime;
         for (std::size_t i = 0; i < m; ++i) {
             const Step &st = steps[i];
-            const ErrorMatrix Q = combined_noise(st.Q, st.Q_fixed, q);
+            const ErrorMatrix Q = process_noise(st.Q, q);
             z[i + 1] = st.Phi * z[i];
             P[i + 1] = propagated_covariance(st.Phi, P[i]) + Q;
             t[i + 1] = st.end_utime;
@@ -897,7 +902,6 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         };
 
         FilterSettings fs;
-        fs.threads = setup.threads;
         // the sensor-error prior is about zero (the gyro biases: about what a rest shows): its
         // error is the nominal value less that
         Eigen::Matrix<double, 12, 1> centre = Eigen::Matrix<double, 12, 1>::Zero();

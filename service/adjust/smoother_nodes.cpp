@@ -34,25 +34,18 @@ int variance_group(const Observation &o, int component) {
     return o.zero_velocity ? kZeroVelocity : dgps_group(component, o.fixed);
 }
 
-ErrorMatrix combined_noise(const std::array<ErrorMatrix, kNoiseGroups> &Q, const ErrorMatrix &Q_fixed,
-                           const NoiseDensities &q) {
-    ErrorMatrix sum = Q_fixed;
-    for (int g = 0; g < kNoiseGroups; ++g) {
-        sum += q[static_cast<std::size_t>(g)] * Q[static_cast<std::size_t>(g)];
+ErrorMatrix process_noise(const IntervalNoise &Q, const NoiseDensities &q) {
+    ErrorMatrix sum = ErrorMatrix::Zero();
+    auto driven = sum.topLeftCorner<kDrivenStates, kDrivenStates>();
+    driven = Q.fixed;
+    for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
+        driven += q[static_cast<std::size_t>(g)] * Q.imu[static_cast<std::size_t>(g)];
     }
+    sum.bottomRightCorner<3, 3>() = q[kDgpsHorizontalWalk] * Q.dgps[0] + q[kDgpsVerticalWalk] * Q.dgps[1];
     return sum;
 }
 
-ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) {
-    ErrorMatrix sum = ErrorMatrix::Zero();
-    auto driven = sum.topLeftCorner<kDrivenStates, kDrivenStates>();
-    driven = n.Q.fixed;
-    for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
-        driven += q[static_cast<std::size_t>(g)] * n.Q.imu[static_cast<std::size_t>(g)];
-    }
-    sum.bottomRightCorner<3, 3>() = q[kDgpsHorizontalWalk] * n.Q.dgps[0] + q[kDgpsVerticalWalk] * n.Q.dgps[1];
-    return sum;
-}
+ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) { return process_noise(n.Q, q); }
 
 ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); }
 
@@ -93,7 +86,24 @@ ErrorMatrix shaped_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
     return out;
 }
 
+// M Phi by the blocks of a Phi of the nodes' shape (not checked here): the navigation states'
+// columns of M times the first rows of Phi, plus M's own columns where Phi keeps them.
+ErrorMatrix shaped_right_product(const ErrorMatrix &M, const ErrorMatrix &Phi) {
+    ErrorMatrix out;
+    out.leftCols<kDgpsErrorStates>().noalias() = M.leftCols<kMoved>() * Phi.topLeftCorner<kMoved, kDgpsErrorStates>();
+    out.middleCols<kKept>(kMoved) += M.middleCols<kKept>(kMoved);
+    out.rightCols<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * M.rightCols<3>();
+    return out;
+}
+
 } // namespace
+
+ErrorMatrix back_propagated_information(const ErrorMatrix &Phi, const ErrorMatrix &N) {
+    require_transition_shape(Phi);
+    // (N Phi)^T = Phi^T N for a symmetric N
+    const ErrorMatrix PhiTN = shaped_right_product(N, Phi).transpose();
+    return symmetric(shaped_right_product(PhiTN, Phi));
+}
 
 ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
     require_transition_shape(Phi);
@@ -115,8 +125,18 @@ Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s) {
 
 namespace {
 
-// filter_nodes, with the lever-arm regression when `lever_arm` is given.
-double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegression *lever_arm) {
+// filter_nodes, with the lever-arm regression when `lever_arm` is given and the innovations
+// kept when `innovations` is.
+double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegression *lever_arm,
+              std::vector<Innovation> *innovations) {
+    // at most six rows (position and velocity): no allocation per observation
+    using ObsMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+    using ObsByState = Eigen::Matrix<double, Eigen::Dynamic, kErrorStates, 0, 6, kErrorStates>;
+    using StateByObs = Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6>;
+    using ObsByLever = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 6, 3>;
+    if (innovations != nullptr) {
+        innovations->clear();
+    }
     double log_likelihood = 0.0;
     Eigen::Matrix<double, kErrorStates, 3> A = Eigen::Matrix<double, kErrorStates, 3>::Zero();
     ErrorVector z = fs.prior_z;
@@ -135,34 +155,38 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
         }
         n.z_p = z;
         n.P_p = P;
-        for (Observation &o : n.obs) {
+        for (std::size_t j = 0; j < n.obs.size(); ++j) {
+            Observation &o = n.obs[j];
             if (o.rejected || (o.zero_velocity && !fs.use_zero_velocity)) {
                 continue;
             }
             const int d = o.dim;
-            const Eigen::MatrixXd H = o.H.topRows(d);
-            Eigen::VectorXd var(d);
+            const ObsByState H = o.H.topRows(d);
+            ObservationVector var(d);
             for (int i = 0; i < d; ++i) {
                 var[i] = o.var[i] * fs.r[static_cast<std::size_t>(variance_group(o, i))];
             }
-            const Eigen::MatrixXd PHt = P * H.transpose();
-            Eigen::MatrixXd S = H * PHt;
+            const StateByObs PHt = P * H.transpose();
+            ObsMatrix S = H * PHt;
             S.diagonal() += var;
-            const Eigen::VectorXd nu = o.y.head(d) - H * z;
-            const Eigen::LLT<Eigen::MatrixXd> llt(S);
+            const ObservationVector nu = o.y.head(d) - H * z;
+            const Eigen::LLT<ObsMatrix> llt(S);
             if (llt.info() != Eigen::Success) {
                 throw AdjustError("the smoother's innovation covariance is not positive definite");
             }
             o.T = nu.dot(llt.solve(nu));
             log_likelihood -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + o.T);
-            const Eigen::MatrixXd K = llt.solve(PHt.transpose()).transpose();
+            const StateByObs K = llt.solve(PHt.transpose()).transpose();
             z += K * nu;
             if (lever_arm != nullptr) {
-                const Eigen::MatrixXd E = H * A + o.G.topRows(d);
-                const Eigen::MatrixXd SiE = llt.solve(E);
+                const ObsByLever E = H * A + o.G.topRows(d);
+                const ObsByLever SiE = llt.solve(E);
                 lever_arm->information += E.transpose() * SiE;
                 lever_arm->normal += SiE.transpose() * nu;
                 A -= K * E;
+            }
+            if (innovations != nullptr) {
+                innovations->push_back({k, j, K, llt.solve(ObsMatrix::Identity(d, d)), nu, var});
             }
             // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T, by its low rank: M = (I - K H) P
             // = P - K (P H^T)^T, then M (I - K H)^T = M - (M H^T) K^T
@@ -177,11 +201,15 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
 
 } // namespace
 
-double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) { return filter(nodes, fs, nullptr); }
+double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs) { return filter(nodes, fs, nullptr, nullptr); }
 
 double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegression &lever_arm) {
     lever_arm = {};
-    return filter(nodes, fs, &lever_arm);
+    return filter(nodes, fs, &lever_arm, nullptr);
+}
+
+double filter_nodes(std::vector<Node> &nodes, const FilterSettings &fs, std::vector<Innovation> &innovations) {
+    return filter(nodes, fs, nullptr, &innovations);
 }
 
 Eigen::MatrixXd residual_covariance(const Node &n, const Observation &o, const DgpsFactors &r) {
@@ -267,19 +295,10 @@ int reject_outliers(std::vector<Node> &nodes, const DgpsFactors &r, const std::a
     return changed + static_cast<int>(taken.size());
 }
 
-void smooth_nodes(std::vector<Node> &nodes, std::atomic<std::size_t> *smoothed_from, std::size_t notify_every) {
-    auto smoothed = [&](std::size_t k) {
-        if (smoothed_from != nullptr) {
-            smoothed_from->store(k, std::memory_order_release);
-            if (k % notify_every == 0) {
-                smoothed_from->notify_all();
-            }
-        }
-    };
+void smooth_nodes(std::vector<Node> &nodes) {
     Node &last = nodes.back();
     last.z_s = last.z_f;
     last.P_s = last.P_f;
-    smoothed(nodes.size() - 1);
     for (std::size_t k = nodes.size() - 1; k-- > 0;) {
         Node &n = nodes[k];
         const Node &next = nodes[k + 1];
@@ -288,7 +307,6 @@ void smooth_nodes(std::vector<Node> &nodes, std::atomic<std::size_t> *smoothed_f
         const ErrorMatrix G = ldlt.solve(transition_product(next.Phi, n.P_f)).transpose();
         n.z_s = n.z_f + G * (next.z_s - next.z_p);
         n.P_s = symmetric(n.P_f + G * (next.P_s - next.P_p) * G.transpose());
-        smoothed(k);
     }
 }
 

@@ -11,7 +11,6 @@
 #include <Eigen/Core>
 
 #include <array>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -57,29 +56,6 @@ int variance_group(const Observation &o, int component);
 
 enum class NodeKind { Start, Step, Join, Break };
 
-// The states the IMU noise reaches: the navigation states and the biases (error_dynamics.hpp).
-inline constexpr int kDrivenStates = 15;
-using DrivenMatrix = Eigen::Matrix<double, kDrivenStates, kDrivenStates>;
-
-// The process noise of an interval between nodes, per unit density of each group, in the
-// blocks it can reach (error_dynamics.hpp): the IMU groups the first 15 states, each DGPS
-// error walk only the three DGPS states (which couple to nothing); the scale factors have
-// none. A quarter of the full matrices a node would otherwise hold, and the filter, the
-// smoother and the noise estimation stream through the nodes.
-struct IntervalNoise {
-    std::array<DrivenMatrix, 4> imu;           // kVrw .. kGyroBiasWalk
-    std::array<Eigen::Matrix3d, 2> dgps;       // kDgpsHorizontalWalk, kDgpsVerticalWalk
-    DrivenMatrix fixed = DrivenMatrix::Zero(); // bridged IMU samples; the prior after a break
-    IntervalNoise() {
-        for (DrivenMatrix &m : imu) {
-            m.setZero();
-        }
-        for (Eigen::Matrix3d &m : dgps) {
-            m.setZero();
-        }
-    }
-};
-
 // The interval from the previous node: z_p = Phi z + shift, P_p = Phi P Phi^T +
 // sum_g q_g Q_g + Q_fixed. After filter_nodes and smooth_nodes: predicted, filtered and
 // smoothed values.
@@ -94,9 +70,9 @@ struct Node {
     ErrorMatrix P_p, P_f, P_s;
 };
 
-// sum_g q_g Q_g + Q_fixed: the process noise of groups Q (per unit density) with densities q.
-ErrorMatrix combined_noise(const std::array<ErrorMatrix, kNoiseGroups> &Q, const ErrorMatrix &Q_fixed,
-                           const NoiseDensities &q);
+// sum_g q_g Q_g + Q_fixed: the process noise of a step or an interval (per unit density of
+// each group) with the densities q, as a full matrix.
+ErrorMatrix process_noise(const IntervalNoise &Q, const NoiseDensities &q);
 // The process noise of the interval to node n with the densities q.
 ErrorMatrix process_noise(const Node &n, const NoiseDensities &q);
 
@@ -112,6 +88,10 @@ ErrorMatrix symmetric(const ErrorMatrix &P);
 ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M);
 // Phi P Phi^T by the same blocks (= (Phi (Phi P)^T)^T), symmetrized.
 ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P);
+// Phi^T N Phi by the same blocks, symmetrized: an information matrix N carried back over the
+// transition (the backward recursions, noise_estimation.cpp). Throws std::logic_error when Phi
+// is not of the nodes' shape.
+ErrorMatrix back_propagated_information(const ErrorMatrix &Phi, const ErrorMatrix &N);
 
 struct FilterSettings {
     ErrorVector prior_z = ErrorVector::Zero();     // at the first node
@@ -120,7 +100,6 @@ struct FilterSettings {
     NoiseDensities q{};
     DgpsFactors r{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
     bool use_zero_velocity = true; // false: the zero-velocity updates are left out
-    int threads = 1;               // above 1: the noise model's score beside the smoother's pass
 };
 
 // The stationary variance of each DGPS error state, q tau / 2 (Gelb 1974 eq. 3.8-6), in the
@@ -133,6 +112,22 @@ Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s);
 // -1/2 sum (ln det S + nu^T S^-1 nu) (without the constant; Schweppe 1965). Throws
 // AdjustError when an innovation covariance is not positive definite.
 double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings);
+
+// What the forward filter used of one observation, kept for a backward pass over the
+// innovations (the disturbance smoother of noise_estimation.cpp): its gain, the inverse of its
+// innovation covariance, the innovation and R's diagonal (the group factors applied).
+using ObservationVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+struct Innovation {
+    std::size_t node = 0; // nodes[node].obs[obs]
+    std::size_t obs = 0;
+    Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6> K;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> S_inv;
+    ObservationVector nu;
+    ObservationVector var;
+};
+// filter_nodes, keeping each used observation's Innovation in filter order (`innovations` is
+// cleared first).
+double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings, std::vector<Innovation> &innovations);
 
 // A constant correction b of the lever arm, l_true = l + b, estimated from the filter's
 // innovations by generalized least squares: the regression effects of the augmented Kalman
@@ -178,10 +173,6 @@ int reject_outliers(std::vector<Node> &nodes, const DgpsFactors &r, const std::a
 double robust_test_scale(const std::vector<Node> &nodes, const DgpsFactors &r);
 
 // The Rauch-Tung-Striebel recursion back over the filtered nodes (Groves eq. 3.71-3.73).
-// With `smoothed_from`, the pass stores there the lowest index it has smoothed after each node
-// (release order) and notifies its waiters at every multiple of `notify_every`: a reader on
-// another thread can work on the nodes the pass has left behind.
-void smooth_nodes(std::vector<Node> &nodes, std::atomic<std::size_t> *smoothed_from = nullptr,
-                  std::size_t notify_every = 1);
+void smooth_nodes(std::vector<Node> &nodes);
 
 } // namespace geotraj::adjust

@@ -1,7 +1,7 @@
 // The smoother's products with a node transition by its blocks (transition_product,
-// propagated_covariance in smoother_nodes.hpp) against the dense products, on transitions of
-// the error model itself over a turning, climbing step and over a second of them; and the
-// refusal of a transition of another shape, which the block product would get wrong.
+// propagated_covariance, back_propagated_information in smoother_nodes.hpp) against the dense products, on transitions
+// of the error model itself over a turning, climbing step and over a second of them; and the refusal of a transition of
+// another shape, which the block product would get wrong.
 #include "service/adjust/error_dynamics.hpp"
 #include "service/adjust/smoother_nodes.hpp"
 
@@ -54,6 +54,9 @@ TEST(TransitionProduct, EqualsTheDenseProductsForTheErrorModel) {
         EXPECT_LE((transition_product(Phi, P) - Phi * P).norm(), 1e-13 * (Phi * P).norm());
         EXPECT_LE((propagated_covariance(Phi, P) - dense).norm(), 1e-13 * dense.norm());
         EXPECT_EQ(propagated_covariance(Phi, P), propagated_covariance(Phi, P).transpose());
+        const ErrorMatrix back = Phi.transpose() * P * Phi; // P as an information matrix
+        EXPECT_LE((back_propagated_information(Phi, P) - back).norm(), 1e-13 * back.norm());
+        EXPECT_EQ(back_propagated_information(Phi, P), back_propagated_information(Phi, P).transpose());
     }
 }
 
@@ -65,6 +68,7 @@ TEST(TransitionProduct, RefusesATransitionOfAnotherShape) {
     ErrorMatrix dgps_coupled = model_step(); // a DGPS error that drove the position
     dgps_coupled(0, kDgpsErrorStates) = 0.1;
     EXPECT_THROW(propagated_covariance(dgps_coupled, P), std::logic_error);
+    EXPECT_THROW(back_propagated_information(dgps_coupled, P), std::logic_error);
 }
 
 } // namespace
