@@ -502,8 +502,16 @@ struct NodeBuilder {
             q.bottomLeftCorner<kBias, kNav>() = Y.transpose();
             q += q_s;
         };
-        for (std::size_t g = 0; g < Q.imu.size(); ++g) {
-            propagate(Q.imu[g], st.Q.imu[g]);
+        // the white noise of the increments reaches the navigation states alone (q12, q22 zero):
+        // A q A^T = N q11 N^T
+        for (const int g : {kVrw, kArw}) {
+            DrivenMatrix &q = Q.imu[static_cast<std::size_t>(g)];
+            const Eigen::Matrix<double, kNav, kNav> X = N * q.topLeftCorner<kNav, kNav>();
+            q.topLeftCorner<kNav, kNav>() = X * N.transpose();
+            q += st.Q.imu[static_cast<std::size_t>(g)];
+        }
+        for (const int g : {kAccelBiasWalk, kGyroBiasWalk}) {
+            propagate(Q.imu[static_cast<std::size_t>(g)], st.Q.imu[static_cast<std::size_t>(g)]);
         }
         for (std::size_t g = 0; g < Q.dgps.size(); ++g) {
             Q.dgps[g] = d * d * Q.dgps[g] + st.Q.dgps[g];
@@ -616,27 +624,39 @@ struct OutputWriter {
 
     void write_interval(const Node &from, const Node &to) {
         const std::size_t m = steps.size();
-        std::vector<ErrorVector> z(m + 1), zs(m + 1);
-        std::vector<ErrorMatrix> P(m + 1), Ps(m + 1);
+        std::vector<ErrorVector> z(m + 1);
+        std::vector<ErrorMatrix> P(m + 1);
         std::vector<int64_t> t(m + 1);
         z[0] = from.z_f;
         P[0] = from.P_f;
         t[0] = from.utime;
         for (std::size_t i = 0; i < m; ++i) {
             const Step &st = steps[i];
-            const ErrorMatrix Q = process_noise(st.Q, q);
             z[i + 1] = st.Phi * z[i];
-            P[i + 1] = propagated_covariance(st.Phi, P[i]) + Q;
+            P[i + 1] = propagated_covariance(st.Phi, P[i]) + process_noise(st.Q, q);
             t[i + 1] = st.end_utime;
         }
-        zs[m] = to.z_s;
-        Ps[m] = to.P_s;
+        // The steps smoothed by the backward recursions of the fast state smoother (Durbin &
+        // Koopman 2012 eq. 4.44, 4.69; noise_estimation.cpp): r = P^-1 (z_s - z) and
+        // N = P^-1 (P - P_s) P^-1 at the node's prediction (P[m], to.P_p but for the rounding),
+        // carried back over the steps, which observe nothing, by r <- Phi^T r and
+        // N <- Phi^T N Phi, give z_s = z + P r and P_s = P - P N P at each step: the RTS
+        // recursion's values with one factorization per interval instead of one per step, and
+        // only in the navigation states the output needs.
+        std::vector<Vector9d> zs(m + 1);
+        std::vector<Matrix9d> Ps(m + 1);
+        zs[m] = to.z_s.head<9>();
+        Ps[m] = to.P_s.topLeftCorner<9, 9>();
+        const Eigen::LDLT<ErrorMatrix> ldlt(P[m]);
+        ErrorVector r = ldlt.solve(to.z_s - z[m]);
+        ErrorMatrix N = ldlt.solve(ldlt.solve(P[m] - to.P_s).transpose());
         for (std::size_t i = m; i-- > 0;) {
-            // P[i + 1] is the prediction at the node before its update (to.P_p) for i + 1 = m
-            const Eigen::LDLT<ErrorMatrix> ldlt(P[i + 1]);
-            const ErrorMatrix G = ldlt.solve(transition_product(steps[i].Phi, P[i])).transpose();
-            zs[i] = z[i] + G * (zs[i + 1] - z[i + 1]);
-            Ps[i] = symmetric(P[i] + G * (Ps[i + 1] - P[i + 1]) * G.transpose());
+            r = steps[i].Phi.transpose() * r;
+            N = back_propagated_information(steps[i].Phi, N);
+            const Eigen::Matrix<double, 9, kErrorStates> P_nav = P[i].topRows<9>();
+            zs[i] = z[i].head<9>() + P_nav * r;
+            const Matrix9d C = P[i].topLeftCorner<9, 9>() - P_nav * N * P_nav.transpose();
+            Ps[i] = 0.5 * (C + C.transpose());
         }
         std::size_t i = 0;
         for (const nav::NavState &x : samples) {
@@ -645,9 +665,8 @@ struct OutputWriter {
             }
             const double span = static_cast<double>(t[i + 1] - t[i]);
             const double w = span > 0.0 ? std::clamp(static_cast<double>(x.utime - t[i]) / span, 0.0, 1.0) : 1.0;
-            out.push_back(corrected_epoch(x, (1.0 - w) * zs[i].head<9>() + w * zs[i + 1].head<9>(),
-                                          (1.0 - w) * Ps[i].topLeftCorner<9, 9>() + w * Ps[i + 1].topLeftCorner<9, 9>(),
-                                          u_nav, scale));
+            out.push_back(
+                corrected_epoch(x, (1.0 - w) * zs[i] + w * zs[i + 1], (1.0 - w) * Ps[i] + w * Ps[i + 1], u_nav, scale));
         }
     }
 };
