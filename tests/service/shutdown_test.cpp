@@ -4,7 +4,7 @@
 // than the busy timeout) ends the job failed with the reason instead of leaving it running.
 //
 // The mission is stored into the file before geotrajd starts (the recording path has its
-// own tests): a 10-minute 200 Hz navigation-grade flight, closed, with a queued job.
+// own tests): a navigation-grade flight at 200 Hz, closed, with a queued job.
 #include "daemon_process.hpp"
 #include "geotrajd_fixture.hpp"
 #include "service_test_util.hpp"
@@ -33,10 +33,11 @@ int64_t store_closed_mission(const std::filesystem::path &db_path, const std::st
     return test::store_flight(db, name, "SHUT", flight);
 }
 
-test::Flight ten_minute_flight() {
+// A navigation-grade flight at 200 Hz of the given length.
+test::Flight navigation_flight(double duration_s) {
     sim::ImuSimConfig imu = sim::imu_preset("navigation");
     imu.rate_hz = 200.0;
-    return test::simulate_flight(test::survey_plan(600.0, 3), imu, sim::DgpsSimConfig{});
+    return test::simulate_flight(test::survey_plan(duration_s, 3), imu, sim::DgpsSimConfig{});
 }
 
 class Shutdown : public GeotrajdFixture {
@@ -47,7 +48,8 @@ protected:
 };
 
 TEST_F(Shutdown, SigtermDuringAJobStoresNothingAndTheRestartRunsTheJobOnce) {
-    const int64_t mission_id = store_closed_mission(db_path_, "long-job", ten_minute_flight());
+    // half an hour, so that a second into the job is well inside the adjustment
+    const int64_t mission_id = store_closed_mission(db_path_, "long-job", navigation_flight(1800.0));
     auto daemon = start();
     ASSERT_TRUE(job_running(10s)) << "the worker did not take the job";
     std::this_thread::sleep_for(1s); // well inside the adjustment (the job takes several seconds)
@@ -95,7 +97,7 @@ TEST_F(Shutdown, SigtermDuringAJobStoresNothingAndTheRestartRunsTheJobOnce) {
 }
 
 TEST_F(Shutdown, AStorageErrorAfterTheClaimEndsTheJobFailedWithItsReason) {
-    const int64_t mission_id = store_closed_mission(db_path_, "locked-out", ten_minute_flight());
+    const int64_t mission_id = store_closed_mission(db_path_, "locked-out", navigation_flight(600.0));
     Collector<geotraj::solution_t> solutions("GEOTRAJ_SOLUTION");
     auto daemon = start();
     ASSERT_TRUE(job_running(10s)) << "the worker did not take the job";
