@@ -102,6 +102,8 @@ struct AdjustConfig {
     // A step reuses the design matrix (only the nominal copy is mechanized: a chord step) while
     // the estimate lies within this many std (its largest component) of where the matrix was
     // computed; 0: the paper's numerical design matrix at every step (adjustment.cpp, iterate).
+    // The smoother's relinearizations keep their nodes' transitions by the same rule
+    // (smoother.cpp, NodeRefresher).
     double design_reuse_std = 3.0;
 
     // Output rate of the trajectory, Hz; 0 = every IMU sample.

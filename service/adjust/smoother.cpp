@@ -355,24 +355,26 @@ template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::
             rest_done.reset();
         }
         if (at_node || step_h >= kStepLength_s - 1e-9) {
-            NominalStep ns;
-            ns.h_s = step_h;
-            ns.C_bn = C;
-            ns.f_n = f_dt / step_h;
-            ns.f_b = dv_b / step_h;
-            ns.w_ib_b = dth_b / step_h;
-            ns.w_ie_n = nav::earth_rate_n(ins.nav.pos.lat_rad);
-            ns.w_en_n = nav::transport_rate_n(ins.nav.pos.lat_rad, ins.nav.pos.h_m, ins.nav.vel_n);
-            ns.gravity_mps2 = nav::normal_gravity(ins.nav.pos.lat_rad, ins.nav.pos.h_m);
-            const nav::Radii r = nav::radii(ins.nav.pos.lat_rad);
-            ns.radius_m = std::sqrt(r.M_m * r.N_m) + ins.nav.pos.h_m;
-            ErrorTransition t = error_transition(ns, s.config.dgps_correlation_time_s);
-            t.Q.fixed = Q_bridge;
-            Step st;
-            st.end_utime = sample.utime;
-            st.Phi = scaled_transition(t.Phi, u);
-            st.Q = scaled_noise(t.Q, u);
-            v.step(st);
+            if constexpr (Visitor::kNeedsSteps) {
+                NominalStep ns;
+                ns.h_s = step_h;
+                ns.C_bn = C;
+                ns.f_n = f_dt / step_h;
+                ns.f_b = dv_b / step_h;
+                ns.w_ib_b = dth_b / step_h;
+                ns.w_ie_n = nav::earth_rate_n(ins.nav.pos.lat_rad);
+                ns.w_en_n = nav::transport_rate_n(ins.nav.pos.lat_rad, ins.nav.pos.h_m, ins.nav.vel_n);
+                ns.gravity_mps2 = nav::normal_gravity(ins.nav.pos.lat_rad, ins.nav.pos.h_m);
+                const nav::Radii r = nav::radii(ins.nav.pos.lat_rad);
+                ns.radius_m = std::sqrt(r.M_m * r.N_m) + ins.nav.pos.h_m;
+                ErrorTransition t = error_transition(ns, s.config.dgps_correlation_time_s);
+                t.Q.fixed = Q_bridge;
+                Step st;
+                st.end_utime = sample.utime;
+                st.Phi = scaled_transition(t.Phi, u);
+                st.Q = scaled_noise(t.Q, u);
+                v.step(st);
+            }
             step_h = 0.0;
             f_dt.setZero();
             dv_b.setZero();
@@ -466,6 +468,7 @@ std::size_t arc_node_count_bound(const SmootherSetup &s, std::size_t k) {
 
 // Pass 1: the nodes with their transitions and observations.
 struct NodeBuilder {
+    static constexpr bool kNeedsSteps = true;
     const AdjustConfig &config;
     const std::vector<Arc> &arcs;
     std::vector<Node> nodes;
@@ -552,6 +555,29 @@ struct NodeBuilder {
     }
 };
 
+// Pass 1 about a nominal close to the one the nodes were built about (the chord step of the
+// least-squares stage, adjustment.hpp, here for the smoother's relinearizations): the nodes'
+// observations and shifts from the new nominal, their transitions and interval noise kept. The
+// nodes fall where they did (DGPS epochs, arc ends, whole seconds: the data's times, not the
+// nominal's), which node() checks.
+struct NodeRefresher {
+    static constexpr bool kNeedsSteps = false;
+    std::vector<Node> &nodes;
+    std::size_t next = 0; // the arc's next node
+
+    void start(const nav::NavState &) {}
+    void sample(const nav::NavState &) {}
+    void step(const Step &) {}
+    void node(const WalkNode &w) {
+        if (next >= nodes.size() || nodes[next].utime != w.utime || nodes[next].kind != w.kind) {
+            throw std::logic_error("NodeRefresher: the walk's nodes are not those it refreshes");
+        }
+        Node &n = nodes[next++];
+        n.obs = w.obs;
+        n.shift = w.shift.cwiseQuotient(state_units());
+    }
+};
+
 // The trajectory epoch of nominal state x corrected by the smoothed navigation error z_nav
 // (scaled, covariance P_nav; u the units of the navigation states).
 TrajectoryEpoch corrected_epoch(const nav::NavState &x, const Vector9d &z_nav, const Matrix9d &P_nav, const Vector9d &u,
@@ -571,6 +597,7 @@ TrajectoryEpoch corrected_epoch(const nav::NavState &x, const Vector9d &z_nav, c
 // steps, from the nodes' filtered and smoothed values) and every output sample corrected by
 // the smoothed error interpolated linearly in time between the steps around it.
 struct OutputWriter {
+    static constexpr bool kNeedsSteps = true;
     OutputWriter(const std::vector<Node> &n, std::size_t first_node, const NoiseDensities &densities, int64_t interval,
                  double variance_scale)
         : nodes(n), q(densities), interval_us(interval), scale(variance_scale), next_node(first_node) {}
@@ -850,6 +877,8 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     double prev_correction = 1e300;
     ScaleGroupsHeld held{};
     bool scales_selected = false, model_changed_before = false;
+    // how far the nominal moved since the nodes' transitions were computed (< 0: no nodes yet)
+    double transitions_drift = -1.0;
     // the observations the outlier test rejected, kept over the runs (each builds its nodes
     // anew): DGPS fixes by index, zero-velocity updates by time
     std::vector<char> dgps_out(setup.input.dgps.size(), 0);
@@ -875,25 +904,48 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         const SmootherSetup current{
             setup.input,   setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel,
             setup.threads, nullptr,      {}};
-        nodes.clear(); // the last run's storage, its pages already mapped
-        nodes.reserve(node_count_bound(setup));
-        arc_start.clear();
-        walk_in_waves(
-            current, setup.threads,
-            [&](int k) {
-                NodeBuilder b{config, setup.arcs, {}, ErrorMatrix::Identity(), IntervalNoise{}};
-                b.nodes.reserve(arc_node_count_bound(current, static_cast<std::size_t>(k)));
-                return b;
-            },
-            [&](int k, NodeBuilder &b, const nav::NavState *prev_end) {
-                const auto ku = static_cast<std::size_t>(k);
-                if (prev_end != nullptr && !setup.arcs[ku].after_break) {
-                    b.nodes.front().shift.head<9>() = join_shift(current, ku, *prev_end);
-                }
-                arc_start.push_back(nodes.size());
-                std::move(b.nodes.begin(), b.nodes.end(), std::back_inserter(nodes));
-                b.nodes = {};
-            });
+        if (config.design_reuse_std > 0.0 && transitions_drift >= 0.0 && transitions_drift <= config.design_reuse_std) {
+            // the nominal moved by less than design_reuse_std of its std since the nodes'
+            // transitions were computed: within a few std the error model's transitions and
+            // noise change by the attitude's and the specific force's error, parts per thousand
+            // of their coupling terms at most, and only the observations are walked again
+            walk_in_waves(
+                current, setup.threads,
+                [&](int k) {
+                    return NodeRefresher{nodes, arc_start[static_cast<std::size_t>(k)]};
+                },
+                [&](int k, NodeRefresher &b, const nav::NavState *prev_end) {
+                    const auto ku = static_cast<std::size_t>(k);
+                    const std::size_t end = ku + 1 < arc_start.size() ? arc_start[ku + 1] : nodes.size();
+                    if (b.next != end) {
+                        throw std::logic_error("NodeRefresher: an arc's walk left some of its nodes");
+                    }
+                    if (prev_end != nullptr && !setup.arcs[ku].after_break) {
+                        nodes[arc_start[ku]].shift.head<9>() = join_shift(current, ku, *prev_end);
+                    }
+                });
+        } else {
+            nodes.clear(); // the last run's storage, its pages already mapped
+            nodes.reserve(node_count_bound(setup));
+            arc_start.clear();
+            walk_in_waves(
+                current, setup.threads,
+                [&](int k) {
+                    NodeBuilder b{config, setup.arcs, {}, ErrorMatrix::Identity(), IntervalNoise{}};
+                    b.nodes.reserve(arc_node_count_bound(current, static_cast<std::size_t>(k)));
+                    return b;
+                },
+                [&](int k, NodeBuilder &b, const nav::NavState *prev_end) {
+                    const auto ku = static_cast<std::size_t>(k);
+                    if (prev_end != nullptr && !setup.arcs[ku].after_break) {
+                        b.nodes.front().shift.head<9>() = join_shift(current, ku, *prev_end);
+                    }
+                    arc_start.push_back(nodes.size());
+                    std::move(b.nodes.begin(), b.nodes.end(), std::back_inserter(nodes));
+                    b.nodes = {};
+                });
+            transitions_drift = 0.0;
+        }
 
         for (Node &n : nodes) {
             for (Observation &o : n.obs) {
@@ -1078,6 +1130,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         }
         prev_correction = r.largest_correction;
         model_changed_before = model_changed; // a correction after a model change is no overshoot
+        // the nominal's move in std (at most: a damped step moves it by half), summed since the
+        // transitions were computed; a scale factor held at zero moves it by what it was
+        transitions_drift = model_changed ? -1.0 : transitions_drift + r.largest_correction;
         est = std::move(next);
     }
     r.noise = model;

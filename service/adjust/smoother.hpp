@@ -38,7 +38,10 @@
 // iterated smoother (Gelb 1974 §6.1), which makes the result independent of how well the
 // least-squares stage converged with a poor IMU or a poor noise model; a step that does not
 // shrink the correction is followed by half a step (damped Gauss-Newton), so that a heading the
-// data barely see does not swing about the solution.
+// data barely see does not swing about the solution. While the nominal has moved by less than
+// design_reuse_std of its std since the nodes' transitions and interval noise were computed, a
+// run keeps those and walks only the observations again (the chord step of the least-squares
+// stage; design_reuse_std 0: computed at every run).
 // The smoothed error is kept at nodes (every DGPS epoch, every arc end, at least every second)
 // and, in the output pass, smoothed again over short propagation steps between them and
 // interpolated linearly to every IMU sample.
