@@ -660,7 +660,8 @@ struct OutputWriter {
         for (std::size_t i = 0; i < m; ++i) {
             const Step &st = steps[i];
             z[i + 1] = st.Phi * z[i];
-            P[i + 1] = propagated_covariance(st.Phi, P[i]) + process_noise(st.Q, q);
+            P[i + 1] = propagated_covariance(st.Phi, P[i]);
+            add_process_noise(P[i + 1], st.Q, q);
             t[i + 1] = st.end_utime;
         }
         // The steps smoothed by the backward recursions of the fast state smoother (Durbin &

@@ -34,18 +34,20 @@ int variance_group(const Observation &o, int component) {
     return o.zero_velocity ? kZeroVelocity : dgps_group(component, o.fixed);
 }
 
-ErrorMatrix process_noise(const IntervalNoise &Q, const NoiseDensities &q) {
-    ErrorMatrix sum = ErrorMatrix::Zero();
-    auto driven = sum.topLeftCorner<kDrivenStates, kDrivenStates>();
-    driven = Q.fixed;
+void add_process_noise(ErrorMatrix &P, const IntervalNoise &Q, const NoiseDensities &q) {
+    auto driven = P.topLeftCorner<kDrivenStates, kDrivenStates>();
+    driven += Q.fixed;
     for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
         driven += q[static_cast<std::size_t>(g)] * Q.imu[static_cast<std::size_t>(g)];
     }
-    sum.bottomRightCorner<3, 3>() = q[kDgpsHorizontalWalk] * Q.dgps[0] + q[kDgpsVerticalWalk] * Q.dgps[1];
-    return sum;
+    P.bottomRightCorner<3, 3>() += q[kDgpsHorizontalWalk] * Q.dgps[0] + q[kDgpsVerticalWalk] * Q.dgps[1];
 }
 
-ErrorMatrix process_noise(const Node &n, const NoiseDensities &q) { return process_noise(n.Q, q); }
+ErrorMatrix process_noise(const IntervalNoise &Q, const NoiseDensities &q) {
+    ErrorMatrix sum = ErrorMatrix::Zero();
+    add_process_noise(sum, Q, q);
+    return sum;
+}
 
 ErrorMatrix symmetric(const ErrorMatrix &P) { return 0.5 * (P + P.transpose()); }
 
@@ -148,7 +150,8 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
         Node &n = nodes[k];
         if (k > 0) {
             z = n.Phi * z + n.shift;
-            P = propagated_covariance(n.Phi, P) + process_noise(n, fs.q);
+            P = propagated_covariance(n.Phi, P);
+            add_process_noise(P, n.Q, fs.q);
             if (lever_arm != nullptr) {
                 A = n.Phi * A;
             }

@@ -73,8 +73,8 @@ struct Node {
 // sum_g q_g Q_g + Q_fixed: the process noise of a step or an interval (per unit density of
 // each group) with the densities q, as a full matrix.
 ErrorMatrix process_noise(const IntervalNoise &Q, const NoiseDensities &q);
-// The process noise of the interval to node n with the densities q.
-ErrorMatrix process_noise(const Node &n, const NoiseDensities &q);
+// P += that process noise, in the blocks it reaches.
+void add_process_noise(ErrorMatrix &P, const IntervalNoise &Q, const NoiseDensities &q);
 
 ErrorMatrix symmetric(const ErrorMatrix &P);
 
