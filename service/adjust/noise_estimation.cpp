@@ -114,22 +114,22 @@ NoiseScore score(std::vector<Node> &nodes, const FilterSettings &fs, std::vector
             }
             break;
         }
-        if (n.kind == NodeKind::Step) { // joins carry no noise, a break's prior is not a noise
-            // each group's U only in the states it drives (IntervalNoise)
-            const auto r_driven = r.head<kDrivenStates>();
-            const auto N_driven = N.topLeftCorner<kDrivenStates, kDrivenStates>();
-            for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
-                const auto gu = static_cast<std::size_t>(g);
-                const DrivenMatrix &U = n.Q.imu[gu];
-                s.gradient[g] += 0.5 * fs.q[gu] * (r_driven.dot(U * r_driven) - U.cwiseProduct(N_driven).sum());
-            }
-            const auto r_dgps = r.tail<3>();
-            const auto N_dgps = N.bottomRightCorner<3, 3>();
-            for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
-                const auto gu = static_cast<std::size_t>(g);
-                const Eigen::Matrix3d &U = n.Q.dgps[gu - kDgpsHorizontalWalk];
-                s.gradient[g] += 0.5 * fs.q[gu] * (r_dgps.dot(U * r_dgps) - U.cwiseProduct(N_dgps).sum());
-            }
+        // every interval's noise groups, a break's too: the biases walk and the DGPS errors decay
+        // over the gap with their groups' densities (its prior of fresh navigation states is Q_fixed,
+        // no group's); a join's are zero. Each group's U only in the states it drives (IntervalNoise).
+        const auto r_driven = r.head<kDrivenStates>();
+        const auto N_driven = N.topLeftCorner<kDrivenStates, kDrivenStates>();
+        for (int g = kVrw; g <= kGyroBiasWalk; ++g) {
+            const auto gu = static_cast<std::size_t>(g);
+            const DrivenMatrix &U = n.Q.imu[gu];
+            s.gradient[g] += 0.5 * fs.q[gu] * (r_driven.dot(U * r_driven) - U.cwiseProduct(N_driven).sum());
+        }
+        const auto r_dgps = r.tail<3>();
+        const auto N_dgps = N.bottomRightCorner<3, 3>();
+        for (int g = kDgpsHorizontalWalk; g <= kDgpsVerticalWalk; ++g) {
+            const auto gu = static_cast<std::size_t>(g);
+            const Eigen::Matrix3d &U = n.Q.dgps[gu - kDgpsHorizontalWalk];
+            s.gradient[g] += 0.5 * fs.q[gu] * (r_dgps.dot(U * r_dgps) - U.cwiseProduct(N_dgps).sum());
         }
         r = n.Phi.transpose() * r;
         N = back_propagated_information(n.Phi, N);

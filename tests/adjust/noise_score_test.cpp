@@ -112,7 +112,21 @@ Flight flight() {
                 n.Q.dgps[0] = i.Q[kDgpsHorizontalWalk].bottomRightCorner<3, 3>();
                 n.Q.dgps[1] = i.Q[kDgpsVerticalWalk].bottomRightCorner<3, 3>();
             } else if (n.kind == NodeKind::Break) {
-                n.Q.fixed = 0.5 * DrivenMatrix::Identity(); // the prior after a break
+                // as NodeBuilder makes one after 20 s without IMU data: fresh navigation states
+                // (a prior, no noise group), the biases walking on and the DGPS errors decaying
+                // over the gap, both with their groups' densities
+                constexpr double gap_s = 20.0;
+                n.Phi = ErrorMatrix::Identity();
+                n.Phi.topLeftCorner<kSensorErrorStates, kSensorErrorStates>().setZero();
+                n.Phi.bottomRightCorner<3, 3>() *= std::exp(-gap_s / kTauS);
+                n.Q.fixed.topLeftCorner<kSensorErrorStates, kSensorErrorStates>() =
+                    0.5 * Eigen::Matrix<double, kSensorErrorStates, kSensorErrorStates>::Identity();
+                for (const int g : {kAccelBiasWalk, kGyroBiasWalk}) {
+                    const int b = g == kAccelBiasWalk ? 9 : 12;
+                    n.Q.imu[g].block<3, 3>(b, b) = gap_s * i.Q[g].block<3, 3>(b, b).diagonal().asDiagonal();
+                }
+                n.Q.dgps[0] = gap_s * i.Q[kDgpsHorizontalWalk].bottomRightCorner<3, 3>();
+                n.Q.dgps[1] = gap_s * i.Q[kDgpsVerticalWalk].bottomRightCorner<3, 3>();
             }
         }
         if (k < 3) {
