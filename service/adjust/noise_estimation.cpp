@@ -85,8 +85,8 @@ NoiseScore score(std::vector<Node> &nodes, const FilterSettings &fs, std::vector
             const Observation &o = n.obs[in.obs];
             const int d = o.dim;
             const auto H = o.H.topRows(d);
-            const Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6> NK = N * in.K;
-            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> M = in.S_inv + in.K.transpose() * NK;
+            const StateByObservation NK = N * in.K;
+            const ObservationMatrix M = in.S_inv + in.K.transpose() * NK;
             const ObservationVector u = in.S_inv * in.nu - in.K.transpose() * r;
             for (int i = 0; i < d; ++i) {
                 const int g = variance_group(o, i);
@@ -97,7 +97,7 @@ NoiseScore score(std::vector<Node> &nodes, const FilterSettings &fs, std::vector
                 ++s.r_count[static_cast<std::size_t>(g)];
             }
             // L^T N L = N - H^T (N K)^T - (N K) H + H^T K^T N K H
-            const Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6> HtM = H.transpose() * M;
+            const StateByObservation HtM = H.transpose() * M;
             N += HtM * H - H.transpose() * NK.transpose() - NK * H;
             r += H.transpose() * u;
         }

@@ -905,6 +905,13 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
         const SmootherSetup current{
             setup.input,   setup.config, setup.arcs, setup.layout, est, setup.output_interval_us, setup.check_cancel,
             setup.threads, nullptr,      {}};
+        // the navigation part of the shift at the join into arc k, which walk_arc leaves to the
+        // merge (it needs the end of arc k - 1)
+        auto set_join_shift = [&](Node &first, std::size_t k, const nav::NavState *prev_end) {
+            if (prev_end != nullptr && !setup.arcs[k].after_break) {
+                first.shift.head<9>() = join_shift(current, k, *prev_end);
+            }
+        };
         if (config.design_reuse_std > 0.0 && transitions_drift >= 0.0 && transitions_drift <= config.design_reuse_std) {
             // the nominal moved by less than design_reuse_std of its std since the nodes'
             // transitions were computed: within a few std the error model's transitions and
@@ -921,9 +928,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                     if (b.next != end) {
                         throw std::logic_error("NodeRefresher: an arc's walk left some of its nodes");
                     }
-                    if (prev_end != nullptr && !setup.arcs[ku].after_break) {
-                        nodes[arc_start[ku]].shift.head<9>() = join_shift(current, ku, *prev_end);
-                    }
+                    set_join_shift(nodes[arc_start[ku]], ku, prev_end);
                 });
         } else {
             nodes.clear(); // the last run's storage, its pages already mapped
@@ -938,9 +943,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 },
                 [&](int k, NodeBuilder &b, const nav::NavState *prev_end) {
                     const auto ku = static_cast<std::size_t>(k);
-                    if (prev_end != nullptr && !setup.arcs[ku].after_break) {
-                        b.nodes.front().shift.head<9>() = join_shift(current, ku, *prev_end);
-                    }
+                    set_join_shift(b.nodes.front(), ku, prev_end);
                     arc_start.push_back(nodes.size());
                     std::move(b.nodes.begin(), b.nodes.end(), std::back_inserter(nodes));
                     b.nodes = {};

@@ -131,10 +131,8 @@ namespace {
 // kept when `innovations` is.
 double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegression *lever_arm,
               std::vector<Innovation> *innovations) {
-    // at most six rows (position and velocity): no allocation per observation
-    using ObsMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+    // of an observation's capacity (ObservationMatrix)
     using ObsByState = Eigen::Matrix<double, Eigen::Dynamic, kErrorStates, 0, 6, kErrorStates>;
-    using StateByObs = Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6>;
     using ObsByLever = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 6, 3>;
     if (innovations != nullptr) {
         innovations->clear();
@@ -169,17 +167,17 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
             for (int i = 0; i < d; ++i) {
                 var[i] = o.var[i] * fs.r[static_cast<std::size_t>(variance_group(o, i))];
             }
-            const StateByObs PHt = P * H.transpose();
-            ObsMatrix S = H * PHt;
+            const StateByObservation PHt = P * H.transpose();
+            ObservationMatrix S = H * PHt;
             S.diagonal() += var;
             const ObservationVector nu = o.y.head(d) - H * z;
-            const Eigen::LLT<ObsMatrix> llt(S);
+            const Eigen::LLT<ObservationMatrix> llt(S);
             if (llt.info() != Eigen::Success) {
                 throw AdjustError("the smoother's innovation covariance is not positive definite");
             }
             o.T = nu.dot(llt.solve(nu));
             log_likelihood -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + o.T);
-            const StateByObs K = llt.solve(PHt.transpose()).transpose();
+            const StateByObservation K = llt.solve(PHt.transpose()).transpose();
             z += K * nu;
             if (lever_arm != nullptr) {
                 const ObsByLever E = H * A + o.G.topRows(d);
@@ -189,7 +187,7 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
                 A -= K * E;
             }
             if (innovations != nullptr) {
-                innovations->push_back({k, j, K, llt.solve(ObsMatrix::Identity(d, d)), nu, var});
+                innovations->push_back({k, j, K, llt.solve(ObservationMatrix::Identity(d, d)), nu, var});
             }
             // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T, by its low rank: M = (I - K H) P
             // = P - K (P H^T)^T, then M (I - K H)^T = M - (M H^T) K^T

@@ -116,12 +116,16 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings);
 // What the forward filter used of one observation, kept for a backward pass over the
 // innovations (the disturbance smoother of noise_estimation.cpp): its gain, the inverse of its
 // innovation covariance, the innovation and R's diagonal (the group factors applied).
+// An observation has at most six rows (position and velocity): matrices of that capacity, no
+// allocation per observation.
 using ObservationVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+using ObservationMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+using StateByObservation = Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6>;
 struct Innovation {
     std::size_t node = 0; // nodes[node].obs[obs]
     std::size_t obs = 0;
-    Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6> K;
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> S_inv;
+    StateByObservation K;
+    ObservationMatrix S_inv;
     ObservationVector nu;
     ObservationVector var;
 };
