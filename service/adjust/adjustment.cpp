@@ -759,6 +759,26 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
     AdjustResult result;
     auto pending = std::make_unique<PendingOutput>();
     AdjustSummary &sum = result.summary;
+    // The smoother stopped at a noise estimate that the adjustment is to be run again with
+    // (readjust): this adjustment's figures and that estimate.
+    auto superseded_by = [&](SmootherResult &sm, Clock::time_point t_smooth) {
+        sum.smoother_time_s = seconds_since(t_smooth);
+        sum.noise_iterations = sm.noise_iterations;
+        sum.noise_converged = sm.noise_converged;
+        sum.noise_start = sm.noise_start_grade ? to_string(*sm.noise_start_grade) : "";
+        sum.mechanization_time_s = adj.pass_time();
+        sum.solve_time_s = adj.solve_time();
+        sum.processing_time_s = seconds_since(t_start);
+        result.noise_model = sm.noise;
+        result.noise_model_std = sm.noise_std;
+        return Candidate{std::move(result), nullptr, std::move(sm.noise_end), true};
+    };
+    std::function<bool(const NoiseModel &, const NoiseModelStd &)> readjust_with;
+    if (readjust) {
+        readjust_with = [&config](const NoiseModel &m, const NoiseModelStd &sd) {
+            return with_estimated_noise(config, m, sd).has_value();
+        };
+    }
     sum.static_periods = in.static_periods;
     sum.gyro_bias_at_rest_radps = rest_bias;
     Estimate est;
@@ -845,6 +865,32 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         adj.expected_ltpl(best.lin) / dof * chi2_quantile(1.0 - config.global_test_alpha / 2.0, dof);
     adj.log("solved from the initial values: v'Pv " + std::to_string(best.lin.ltpl) + "; a heading search above " +
             std::to_string(poor_above));
+    if (readjust && noise_start == nullptr && best.lin.ltpl > poor_above) {
+        // A poor fit is a start far off (the heading search below) or a noise model that does not
+        // fit the IMU (navigation-grade defaults on a MEMS unit weigh the ties decades too tight).
+        // The second is tested first: the smoother's first run about this solution and the
+        // likelihood of each grade's typical figures (the start of its noise estimate). When a
+        // grade's fit better than the settings', the smoother goes on to the estimate, which the
+        // adjustment is then run again with: a heading search and outlier rounds under the
+        // settings would test the data against a model they reject.
+        const auto t_probe = Clock::now();
+        SmootherSetup probe{in,
+                            config,
+                            arcs,
+                            layout,
+                            best.est,
+                            output_interval_us(config),
+                            [&] { adj.check_cancelled(); },
+                            worker_threads(config.threads),
+                            nullptr,
+                            readjust_with};
+        probe.noise_start_only = true;
+        SmootherResult sm = smooth_trajectory(probe);
+        if (sm.superseded) {
+            adj.log("the noise model the data show is not the settings': the adjustment is to be run again with it");
+            return superseded_by(sm, t_probe);
+        }
+    }
     if (config.heading_search && best.lin.ltpl > poor_above) {
         const double better_by = best.stage1_variance * chi2_quantile(1.0 - config.global_test_alpha, 1.0);
         std::optional<Start> turned;
@@ -1064,12 +1110,6 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         // The last stage: the trajectory, the residuals, their tests and sigma0 from the
         // smoother about the adjusted solution (smoother.hpp).
         const auto t_smooth = Clock::now();
-        std::function<bool(const NoiseModel &, const NoiseModelStd &)> readjust_with;
-        if (readjust) {
-            readjust_with = [&config](const NoiseModel &m, const NoiseModelStd &sd) {
-                return with_estimated_noise(config, m, sd).has_value();
-            };
-        }
         const SmootherSetup setup{in,
                                   config,
                                   arcs,
@@ -1082,16 +1122,7 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
                                   readjust_with};
         SmootherResult sm = smooth_trajectory(setup);
         if (sm.superseded) {
-            sum.smoother_time_s = seconds_since(t_smooth);
-            sum.noise_iterations = sm.noise_iterations;
-            sum.noise_converged = sm.noise_converged;
-            sum.noise_start = sm.noise_start_grade ? to_string(*sm.noise_start_grade) : "";
-            sum.mechanization_time_s = adj.pass_time();
-            sum.solve_time_s = adj.solve_time();
-            sum.processing_time_s = seconds_since(t_start);
-            result.noise_model = sm.noise;
-            result.noise_model_std = sm.noise_std;
-            return Candidate{std::move(result), nullptr, std::move(sm.noise_end), true};
+            return superseded_by(sm, t_smooth);
         }
         pending->smoothed = std::move(sm.smoothed);
         result.residuals = std::move(sm.residuals);

@@ -861,6 +861,11 @@ NoiseStarts noise_starts(const AdjustConfig &config, const NoiseModel &settings_
 
 SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     const AdjustConfig &config = setup.config;
+    if (setup.noise_start_only &&
+        (config.noise_model != NoiseModelMode::Estimate || setup.noise_start != nullptr || !setup.readjust_with)) {
+        throw std::logic_error(
+            "smooth_trajectory: noise_start_only is a first noise estimate's test for readjust_with");
+    }
     const ErrorVector u = state_units();
     const int sensor_errors = nav::imu_error_count(config.sensor_errors);
     NoiseModel settings_model;
@@ -1049,6 +1054,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 const std::size_t chosen = best_noise_start(nodes, fs, starts.models, settings_model);
                 start = starts.models[chosen];
                 r.noise_start_grade = starts.grades[chosen];
+                if (setup.noise_start_only && !r.noise_start_grade) {
+                    return r; // the settings' figures fit best: not superseded, nothing else set
+                }
             }
             const NoiseEstimate e =
                 estimate_noise_model(nodes, fs, start, settings_model, curvature ? &*curvature : nullptr);

@@ -116,6 +116,12 @@ struct SmootherSetup {
     // (SmootherResult::superseded): its further runs, about a nominal that model's adjustment
     // replaces, would all be done again about the new one.
     std::function<bool(const NoiseModel &, const NoiseModelStd &)> readjust_with;
+    // With noise_model estimate, no noise_start and readjust_with: go on only when the first
+    // estimate starts from a grade's figures (best_noise_start after the first run and its
+    // gross-error screen), which the data fit better than the settings'; stop there otherwise
+    // (not superseded, nothing else set). adjustment.cpp asks so of a poor fit before it searches
+    // for another cause.
+    bool noise_start_only = false;
 };
 
 // What the output pass needs of a smoother run: the smoothed nodes, the nominal they are

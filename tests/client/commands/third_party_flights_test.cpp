@@ -219,20 +219,24 @@ TEST(ThirdPartyFlights, DesignMatrixReuseKeepsTheSolution) {
     }
     std::printf("  largest position difference N/E/D %.4f %.4f %.4f std\n", worst.x(), worst.y(), worst.z());
     EXPECT_LE(worst.maxCoeff(), 0.05);
-    // each {name, value, std} of list a within a hundredth of its std of b's
-    auto expect_same = [](const nlohmann::json &a, const nlohmann::json &b) {
+    // each {name, value, std} of list a within `fraction` of its std of b's
+    auto expect_same = [](const nlohmann::json &a, const nlohmann::json &b, double fraction) {
         ASSERT_EQ(a.size(), b.size());
         for (std::size_t i = 0; i < a.size(); ++i) {
             const double sd = a[i].at("std").get<double>();
             if (sd > 0.0) {
-                EXPECT_LE(std::abs(a[i].at("value").get<double>() - b[i].at("value").get<double>()), 0.01 * sd)
+                EXPECT_LE(std::abs(a[i].at("value").get<double>() - b[i].at("value").get<double>()), fraction * sd)
                     << a[i].at("name");
             }
         }
     };
     // the sensor errors the least-squares stage reports (its last steps at the full design matrix)
-    expect_same(reuse.at("parameters"), full.at("parameters"));
-    expect_same(reuse.at("noise_model").at("components"), full.at("noise_model").at("components"));
+    expect_same(reuse.at("parameters"), full.at("parameters"), 0.01);
+    // the noise model to the resolution of its estimate: its steps stop once none would move a
+    // component by a tenth of its std (noise_estimation.hpp), and the first estimate is made about
+    // the first least-squares solution, which the chord steps leave up to a std or so from the full
+    // steps' (the smoother's relinearizations then remove that from the trajectory, above)
+    expect_same(reuse.at("noise_model").at("components"), full.at("noise_model").at("components"), 0.1);
 }
 
 // The real walk: the RTK fixes of 408665-408675, 408692-408702 and 408719-408729 s withheld
