@@ -865,32 +865,6 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         adj.expected_ltpl(best.lin) / dof * chi2_quantile(1.0 - config.global_test_alpha / 2.0, dof);
     adj.log("solved from the initial values: v'Pv " + std::to_string(best.lin.ltpl) + "; a heading search above " +
             std::to_string(poor_above));
-    if (readjust && noise_start == nullptr && best.lin.ltpl > poor_above) {
-        // A poor fit is a start far off (the heading search below) or a noise model that does not
-        // fit the IMU (navigation-grade defaults on a MEMS unit weigh the ties decades too tight).
-        // The second is tested first: the smoother's first run about this solution and the
-        // likelihood of each grade's typical figures (the start of its noise estimate). When a
-        // grade's fit better than the settings', the smoother goes on to the estimate, which the
-        // adjustment is then run again with: a heading search and outlier rounds under the
-        // settings would test the data against a model they reject.
-        const auto t_probe = Clock::now();
-        SmootherSetup probe{in,
-                            config,
-                            arcs,
-                            layout,
-                            best.est,
-                            output_interval_us(config),
-                            [&] { adj.check_cancelled(); },
-                            worker_threads(config.threads),
-                            nullptr,
-                            readjust_with};
-        probe.noise_start_only = true;
-        SmootherResult sm = smooth_trajectory(probe);
-        if (sm.superseded) {
-            adj.log("the noise model the data show is not the settings': the adjustment is to be run again with it");
-            return superseded_by(sm, t_probe);
-        }
-    }
     if (config.heading_search && best.lin.ltpl > poor_above) {
         const double better_by = best.stage1_variance * chi2_quantile(1.0 - config.global_test_alpha, 1.0);
         std::optional<Start> turned;
@@ -916,6 +890,40 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
             if (a.fit < best.fit) {
                 best = std::move(a);
             }
+        }
+    }
+    if (readjust && noise_start == nullptr && best.lin.ltpl > poor_above && config.smoother &&
+        config.noise_model == NoiseModelMode::Estimate) {
+        // A poor fit that the heading search has not mended may be a noise model that does not
+        // fit the IMU (navigation-grade defaults on a MEMS unit weigh the ties decades too tight).
+        // That is tested before the outlier rounds: the smoother's first run about this solution
+        // and the likelihood of each grade's typical figures, the start of its noise estimate.
+        // When a grade's figures fit better than the settings', the estimate follows; when it
+        // differs clearly from the settings, the adjustment is run again with it, and outlier
+        // rounds under the settings would only have tested the data against a model they reject.
+        // (Before the heading search, a start far off looks like a noisy IMU as well.)
+        const auto t_probe = Clock::now();
+        SmootherSetup probe{in,
+                            config,
+                            arcs,
+                            layout,
+                            best.est,
+                            output_interval_us(config),
+                            [&] { adj.check_cancelled(); },
+                            worker_threads(config.threads),
+                            nullptr,
+                            readjust_with};
+        probe.first_estimate_only = true;
+        try {
+            SmootherResult sm = smooth_trajectory(probe);
+            if (sm.superseded) {
+                adj.log("the noise model the data show is not the settings': the adjustment is to be run again "
+                        "with it");
+                return superseded_by(sm, t_probe);
+            }
+        } catch (const AdjustError &e) {
+            // about a solution before its outlier rounds; the smoother runs again after them
+            adj.log(std::string("the noise model's test about the first solution failed: ") + e.what());
         }
     }
     est = std::move(best.est);

@@ -861,10 +861,10 @@ NoiseStarts noise_starts(const AdjustConfig &config, const NoiseModel &settings_
 
 SmootherResult smooth_trajectory(const SmootherSetup &setup) {
     const AdjustConfig &config = setup.config;
-    if (setup.noise_start_only &&
+    if (setup.first_estimate_only &&
         (config.noise_model != NoiseModelMode::Estimate || setup.noise_start != nullptr || !setup.readjust_with)) {
         throw std::logic_error(
-            "smooth_trajectory: noise_start_only is a first noise estimate's test for readjust_with");
+            "smooth_trajectory: first_estimate_only is a first noise estimate's test for readjust_with");
     }
     const ErrorVector u = state_units();
     const int sensor_errors = nav::imu_error_count(config.sensor_errors);
@@ -1054,8 +1054,9 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 const std::size_t chosen = best_noise_start(nodes, fs, starts.models, settings_model);
                 start = starts.models[chosen];
                 r.noise_start_grade = starts.grades[chosen];
-                if (setup.noise_start_only && !r.noise_start_grade) {
-                    return r; // the settings' figures fit best: not superseded, nothing else set
+                if (setup.first_estimate_only && !r.noise_start_grade) {
+                    r.stopped_early = true; // the settings' figures fit best
+                    return r;
                 }
             }
             const NoiseEstimate e =
@@ -1072,6 +1073,10 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 r.noise_std = e.std;
                 r.noise_end = NoiseStart{model, *curvature};
                 r.superseded = true;
+                return r;
+            }
+            if (setup.first_estimate_only) {
+                r.stopped_early = true; // the estimate is near enough the settings'
                 return r;
             }
         }

@@ -116,12 +116,12 @@ struct SmootherSetup {
     // (SmootherResult::superseded): its further runs, about a nominal that model's adjustment
     // replaces, would all be done again about the new one.
     std::function<bool(const NoiseModel &, const NoiseModelStd &)> readjust_with;
-    // With noise_model estimate, no noise_start and readjust_with: go on only when the first
-    // estimate starts from a grade's figures (best_noise_start after the first run and its
-    // gross-error screen), which the data fit better than the settings'; stop there otherwise
-    // (not superseded, nothing else set). adjustment.cpp asks so of a poor fit before it searches
-    // for another cause.
-    bool noise_start_only = false;
+    // With noise_model estimate, no noise_start and readjust_with: stop after the first noise
+    // estimate, superseded when readjust_with says so, and at its start, before any estimate, when
+    // that is the settings' figures rather than a grade's (best_noise_start after the first run
+    // and its gross-error screen). adjustment.cpp asks so of a poor least-squares fit: whether the
+    // data reject the noise model it was weighed with.
+    bool first_estimate_only = false;
 };
 
 // What the output pass needs of a smoother run: the smoothed nodes, the nominal they are
@@ -169,8 +169,10 @@ struct SmootherResult {
     double largest_correction = 0.0; // of the last run, in std: below 0.1 when the runs converged
     // Stopped at a noise estimate for a new adjustment (SmootherSetup::readjust_with):
     // of the above only noise, noise_std, noise_iterations, noise_converged, noise_held,
-    // noise_start_grade and noise_end are set.
+    // noise_start_grade and noise_end are set. With SmootherSetup::first_estimate_only and not
+    // superseded, at most those are set (stopped_early): no nodes, nothing to write.
     bool superseded = false;
+    bool stopped_early = false;
 };
 
 // Throws AdjustError when the smoother cannot run (an innovation covariance that is not

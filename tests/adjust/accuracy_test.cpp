@@ -359,6 +359,16 @@ TEST(AdjustAccuracy, S3TacticalMems) {
     EXPECT_LE(r.acc.rpy_rms_deg.y(), 0.03);
     EXPECT_LE(r.acc.rpy_rms_deg.z(), 0.2);
     expect_honest(r.acc);
+    // From a start 180 deg off the same: its first solution's poor fit is the heading's, which a
+    // noise model with the IMU's noise looser than it is would also explain (the noise model is
+    // tested after the heading search).
+    cfg.initial_heading_offset_rad = M_PI;
+    const Solved turned = run(f, cfg, "S3, the start 180 deg off");
+    EXPECT_TRUE(turned.result.summary.converged);
+    EXPECT_LE(turned.acc.rpy_rms_deg.z(), 0.2);
+    EXPECT_LE(turned.acc.rpy_rms_deg.x(), 0.03);
+    EXPECT_NEAR(turned.acc.rpy_rms_deg.z(), r.acc.rpy_rms_deg.z(), 0.01);
+    expect_honest(turned.acc);
 }
 
 } // namespace

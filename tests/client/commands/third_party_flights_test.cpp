@@ -191,8 +191,9 @@ std::vector<TrajectoryRow> read_trajectory(const std::string &csv) {
 // was computed (chord steps, only the nominal copy mechanized) against the paper's numerical
 // matrix at every step (design_reuse_std 0), on the MEMS flight whose least-squares stage takes
 // the most steps (a heading search, rejection rounds): the same trajectory, epoch by epoch, to a
-// twentieth of its std (half of what the smoother's relinearizations leave, 0.1 std), and the same
-// sensor errors and noise model to a hundredth of their std (the convergence tolerance).
+// twentieth of its std (half of what the smoother's relinearizations leave, 0.1 std), the same
+// sensor errors to a hundredth of their std (the convergence tolerance) and the same noise model
+// to a twentieth of its std (its first estimate is made about the chord steps' solution, see below).
 TEST(ThirdPartyFlights, DesignMatrixReuseKeepsTheSolution) {
     const test::TempDir dir;
     const std::string args = sim_flight_args(dir, "dev-mems-ground", "imu.txt.gz") +
@@ -232,11 +233,11 @@ TEST(ThirdPartyFlights, DesignMatrixReuseKeepsTheSolution) {
     };
     // the sensor errors the least-squares stage reports (its last steps at the full design matrix)
     expect_same(reuse.at("parameters"), full.at("parameters"), 0.01);
-    // the noise model to the resolution of its estimate: its steps stop once none would move a
-    // component by a tenth of its std (noise_estimation.hpp), and the first estimate is made about
-    // the first least-squares solution, which the chord steps leave up to a std or so from the full
-    // steps' (the smoother's relinearizations then remove that from the trajectory, above)
-    expect_same(reuse.at("noise_model").at("components"), full.at("noise_model").at("components"), 0.1);
+    // the noise model: its first estimate is made about the first least-squares solution, which
+    // the chord steps leave about a std from the full steps' (the smoother's relinearizations then
+    // remove that from the trajectory, above), and the next estimate starts from it; its steps stop
+    // once none would move a component by a tenth of its std (noise_estimation.hpp)
+    expect_same(reuse.at("noise_model").at("components"), full.at("noise_model").at("components"), 0.05);
 }
 
 // The real walk: the RTK fixes of 408665-408675, 408692-408702 and 408719-408729 s withheld
