@@ -779,6 +779,19 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
             return with_estimated_noise(config, m, sd).has_value();
         };
     }
+    // the smoother about a least-squares solution `nominal` of this adjustment (which outlives it)
+    auto smoother_setup = [&](const Estimate &nominal) {
+        return SmootherSetup{in,
+                             config,
+                             arcs,
+                             layout,
+                             nominal,
+                             output_interval_us(config),
+                             [&] { adj.check_cancelled(); },
+                             worker_threads(config.threads),
+                             noise_start,
+                             readjust_with};
+    };
     sum.static_periods = in.static_periods;
     sum.gyro_bias_at_rest_radps = rest_bias;
     Estimate est;
@@ -903,16 +916,7 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         // rounds under the settings would only have tested the data against a model they reject.
         // (Before the heading search, a start far off looks like a noisy IMU as well.)
         const auto t_probe = Clock::now();
-        SmootherSetup probe{in,
-                            config,
-                            arcs,
-                            layout,
-                            best.est,
-                            output_interval_us(config),
-                            [&] { adj.check_cancelled(); },
-                            worker_threads(config.threads),
-                            nullptr,
-                            readjust_with};
+        SmootherSetup probe = smoother_setup(best.est); // noise_start is null here
         probe.first_estimate_only = true;
         try {
             SmootherResult sm = smooth_trajectory(probe);
@@ -1118,17 +1122,7 @@ Candidate adjust_once(const AdjustInput &input, PreparedInput &in, const AdjustC
         // The last stage: the trajectory, the residuals, their tests and sigma0 from the
         // smoother about the adjusted solution (smoother.hpp).
         const auto t_smooth = Clock::now();
-        const SmootherSetup setup{in,
-                                  config,
-                                  arcs,
-                                  layout,
-                                  est,
-                                  output_interval_us(config),
-                                  [&] { adj.check_cancelled(); },
-                                  worker_threads(config.threads),
-                                  noise_start,
-                                  readjust_with};
-        SmootherResult sm = smooth_trajectory(setup);
+        SmootherResult sm = smooth_trajectory(smoother_setup(est));
         if (sm.superseded) {
             return superseded_by(sm, t_smooth);
         }

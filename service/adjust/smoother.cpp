@@ -1055,8 +1055,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 start = starts.models[chosen];
                 r.noise_start_grade = starts.grades[chosen];
                 if (setup.first_estimate_only && !r.noise_start_grade) {
-                    r.stopped_early = true; // the settings' figures fit best
-                    return r;
+                    return r; // the settings' figures fit best
                 }
             }
             const NoiseEstimate e =
@@ -1076,8 +1075,7 @@ SmootherResult smooth_trajectory(const SmootherSetup &setup) {
                 return r;
             }
             if (setup.first_estimate_only) {
-                r.stopped_early = true; // the estimate is near enough the settings'
-                return r;
+                return r; // the estimate is near enough the settings'
             }
         }
         fs.q = model.q;

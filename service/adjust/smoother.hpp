@@ -170,9 +170,8 @@ struct SmootherResult {
     // Stopped at a noise estimate for a new adjustment (SmootherSetup::readjust_with):
     // of the above only noise, noise_std, noise_iterations, noise_converged, noise_held,
     // noise_start_grade and noise_end are set. With SmootherSetup::first_estimate_only and not
-    // superseded, at most those are set (stopped_early): no nodes, nothing to write.
+    // superseded, at most those are set: no nodes, nothing to write.
     bool superseded = false;
-    bool stopped_early = false;
 };
 
 // Throws AdjustError when the smoother cannot run (an innovation covariance that is not
