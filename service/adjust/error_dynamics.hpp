@@ -110,8 +110,12 @@ struct ErrorTransition {
     IntervalNoise Q; // per unit density (no fixed part)
 };
 
-// Phi = I + F h + (F h)^2 / 2, Q_g = (Phi G_g G_g^T Phi^T + G_g G_g^T) h / 2 (Groves eq. 3.33,
-// 3.46); dgps_tau_s is the correlation time of the DGPS errors.
+// The error model over one step of length h with the nominal taken as constant (its attitude at the
+// step's end, its mean specific force and rate): Phi = exp(F h) to third order in its power series,
+// I + F h + (F h)^2 / 2 + (F h)^3 / 6 (Groves 2013 eq. 3.33 carried one term further; the third is
+// the first that takes a gyro bias into position), the DGPS errors' decay exactly, and
+// Q_g = int_0^h Phi(s) G_g G_g^T Phi(s)^T ds (Van Loan 1978) by Simpson's rule, exact for a white
+// noise through one integration; dgps_tau_s is the correlation time of the DGPS errors.
 ErrorTransition error_transition(const NominalStep &step, double dgps_tau_s);
 
 } // namespace geotraj::adjust

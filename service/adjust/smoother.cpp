@@ -44,9 +44,15 @@ constexpr int kNoiseEstimatePasses = 2;
 constexpr int kExtraNoiseEstimates = 2;
 constexpr double kNoiseRefitShare = 0.01; // of the DGPS fixes taken out or back since the fit
 
-// Propagation steps are at most this long, s: the error model changes with the attitude and
-// the specific force, and over 50 ms a turn of 5 deg/s moves the attitude by 0.25 deg.
-constexpr double kStepLength_s = 0.05;
+// A propagation step ends at a node, after kMaxStep_s, or once the body has turned by
+// kMaxStepTurn_rad since the step began. The error model takes the nominal of a step as one
+// (the attitude at its end, the mean specific force and rate over it; error_transition), which
+// is right while the attitude holds: 0.25 deg is what a 5 deg/s turn moves it in 50 ms. Where
+// it holds, the steps composed over a node interval are within 2e-3 of the exact model at
+// kMaxStep_s (error_transition_test), and the output, which interpolates the smoothed errors
+// between steps, samples the std's rise between 1-Hz DGPS epochs four times.
+constexpr double kMaxStep_s = 0.25;
+constexpr double kMaxStepTurn_rad = 0.25 * M_PI / 180.0;
 // A node (where the filter keeps its values) at least this often, s.
 constexpr double kNodeInterval_s = 1.0;
 // Zero-velocity updates at most this often, s: the sway of a vehicle at rest (wind, people,
@@ -354,7 +360,9 @@ template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::
             }
             rest_done.reset();
         }
-        if (at_node || step_h >= kStepLength_s - 1e-9) {
+        // the net turn of the body since the step began (the sum of the increments: a vibration
+        // that comes back does not end a step)
+        if (at_node || step_h >= kMaxStep_s - 1e-9 || dth_b.squaredNorm() >= kMaxStepTurn_rad * kMaxStepTurn_rad) {
             if constexpr (Visitor::kNeedsSteps) {
                 NominalStep ns;
                 ns.h_s = step_h;

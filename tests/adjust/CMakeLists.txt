@@ -32,5 +32,8 @@ target_link_libraries(adjust_lever_arm_check_test PRIVATE geotraj_test_scenario)
 geotraj_test(adjust_transition_product_test transition_product_test.cpp)
 target_link_libraries(adjust_transition_product_test PRIVATE geotraj_adjust)
 
+geotraj_test(adjust_error_transition_test error_transition_test.cpp)
+target_link_libraries(adjust_error_transition_test PRIVATE geotraj_adjust)
+
 geotraj_test(adjust_noise_score_test noise_score_test.cpp)
 target_link_libraries(adjust_noise_score_test PRIVATE geotraj_adjust)

@@ -4,6 +4,7 @@
 // another shape, which the block product would get wrong.
 #include "service/adjust/error_dynamics.hpp"
 #include "service/adjust/smoother_nodes.hpp"
+#include "tests/adjust/model_step.hpp"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -16,19 +17,7 @@ namespace {
 using namespace geotraj::adjust;
 
 // One 0.1-s step of the error model in a banked, climbing turn at 45 deg latitude.
-ErrorMatrix model_step() {
-    NominalStep s;
-    s.h_s = 0.1;
-    s.C_bn = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()) *
-              Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
-                 .toRotationMatrix();
-    s.f_b = Eigen::Vector3d(0.4, -1.2, -10.1);
-    s.f_n = s.C_bn * s.f_b;
-    s.w_ib_b = Eigen::Vector3d(0.01, -0.02, 0.05);
-    s.w_ie_n = 7.292115e-5 * Eigen::Vector3d(std::cos(M_PI / 4), 0.0, -std::sin(M_PI / 4));
-    s.w_en_n = Eigen::Vector3d(1e-5, -2e-5, 1e-5);
-    return error_transition(s, 60.0).Phi;
-}
+ErrorMatrix model_step() { return error_transition(test::banked_climbing_step(0.1), 60.0).Phi; }
 
 ErrorMatrix random_covariance(unsigned seed) {
     std::mt19937 gen(seed);
