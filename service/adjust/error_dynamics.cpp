@@ -52,8 +52,8 @@ ErrorTransition error_transition(const NominalStep &s, double dgps_tau_s) {
     t.Phi = transition_at(1.0);
     // Q_g = int_0^h Phi(s) G_g G_g^T Phi(s)^T ds (Van Loan 1978 eq. 1.3) by Simpson's rule, exact where the integrand
     // is a cubic in s (a white noise through up to one integration; a trapezoid is exact only for lines, and over a
-    // 0.25-s step put 3 % too much VRW noise in the position). The IMU groups drive three states each and reach the
-    // first 15 (navigation and biases): Phi G G^T Phi^T with G G^T the identity on the group's states.
+    // second of 0.25-s steps puts 3 % too much VRW noise in the position). The IMU groups drive three states each and
+    // reach the first 15 (navigation and biases): Phi G G^T Phi^T with G G^T the identity on the group's states.
     const ErrorMatrix Phi_half = transition_at(0.5);
     constexpr std::array<int, 4> first_row = {3, 6, 9, 12};
     for (int g = 0; g <= kGyroBiasWalk; ++g) {

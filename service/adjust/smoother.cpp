@@ -45,13 +45,18 @@ constexpr int kExtraNoiseEstimates = 2;
 constexpr double kNoiseRefitShare = 0.01; // of the DGPS fixes taken out or back since the fit
 
 // A propagation step ends at a node, after kMaxStep_s, or once the body has turned by
-// kMaxStepTurn_rad since the step began. The error model takes the nominal of a step as one
-// (the attitude at its end, the mean specific force and rate over it; error_transition), which
-// is right while the attitude holds: 0.25 deg is what a 5 deg/s turn moves it in 50 ms. Where
-// it holds, the steps composed over a node interval are within 2e-3 of the exact model at
-// kMaxStep_s (error_transition_test), and the output, which interpolates the smoothed errors
-// between steps, samples the std's rise between 1-Hz DGPS epochs four times.
+// kMaxStepTurn_rad since the step began, but lasts kMinStep_s at least (to the nearest IMU
+// sample). The error model takes the nominal of a step as one (the attitude at its end, the mean
+// specific force and rate over it; error_transition), which is right while the attitude holds:
+// 0.25 deg is what a 5 deg/s turn moves it in 50 ms. Where it holds, the steps composed over a
+// node interval are within 2e-3 of the exact model at kMaxStep_s (error_transition_test), and
+// the output, which interpolates the smoothed errors between steps, samples the std's rise
+// between 1-Hz DGPS epochs four times. The least length bounds the steps to 100 a second at any
+// IMU rate (a device swung by hand turns faster than 5 deg/s most of the time): within it even a
+// 100 deg/s swing turns the attitude by 1 deg, and the step's one attitude errs by half that in
+// the sensor errors' couplings.
 constexpr double kMaxStep_s = 0.25;
+constexpr double kMinStep_s = 0.01;
 constexpr double kMaxStepTurn_rad = 0.25 * M_PI / 180.0;
 // A node (where the filter keeps its values) at least this often, s.
 constexpr double kNodeInterval_s = 1.0;
@@ -321,6 +326,7 @@ template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::
         dth_b += sample.dtheta_b;
         step_h += sample.dt_s;
         since_node += sample.dt_s;
+        bool bridge_ends = false;
         if (bridge != bridges.end() && bridge->imu_end == i + 1) {
             // the interpolated rates err by the same amount all through the gap
             const BridgeVariance v = bridge_variance(*bridge);
@@ -328,6 +334,7 @@ template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::
             Q_bridge.block<3, 3>(3, 3).diagonal().array() += v.vel_m2ps2;
             Q_bridge.block<3, 3>(6, 6).diagonal().array() += v.att_rad2;
             ++bridge;
+            bridge_ends = true;
         }
         v.sample(ins.nav);
 
@@ -361,8 +368,10 @@ template <typename Visitor> nav::NavState walk_arc(const SmootherSetup &s, std::
             rest_done.reset();
         }
         // the net turn of the body since the step began (the sum of the increments: a vibration
-        // that comes back does not end a step)
-        if (at_node || step_h >= kMaxStep_s - 1e-9 || dth_b.squaredNorm() >= kMaxStepTurn_rad * kMaxStepTurn_rad) {
+        // that comes back does not end a step); a bridged gap's noise goes in where the gap ends
+        const bool turned =
+            step_h >= kMinStep_s - 0.5 * sample.dt_s && dth_b.squaredNorm() >= kMaxStepTurn_rad * kMaxStepTurn_rad;
+        if (at_node || bridge_ends || turned || step_h >= kMaxStep_s - 1e-9) {
             if constexpr (Visitor::kNeedsSteps) {
                 NominalStep ns;
                 ns.h_s = step_h;

@@ -2,11 +2,11 @@
 // its continuous model with the nominal held constant: Phi = exp(F T) and, for each noise group,
 // Q = int_0^T exp(F s) G G^T exp(F s)^T ds, both by Van Loan's method (Van Loan 1978, "Computing integrals involving
 // the matrix exponential", eq. 1.3 and 3.1). F is written here from the model's equations as error_dynamics.hpp states
-// them, so the test also checks that error_transition is that model. The smoother composes a node interval (1 s) of
-// steps up to 0.25 s long where the nominal does not turn (kMaxStep_s in smoother.cpp): the composition must stay
-// within 1e-6 of the exact transition's couplings and 2e-3 of each group's noise (measured: 5e-7, and 1.1e-3 for a gyro
-// bias walk's noise in position, whose integrand is of the sixth order in time). A second-order transition with the
-// noise by the trapezoid fails both, even at 0.05-s steps (2.5e-3 and 4.2e-3).
+// them. The smoother composes a node interval (1 s) of steps up to 0.25 s long where the nominal does not turn
+// (kMaxStep_s in smoother.cpp): the composition must stay within 1e-6 of the exact transition's couplings and 2e-3 of
+// each group's noise (measured: 5e-7, and 1.1e-3 for a gyro bias walk's noise in position, whose integrand is of the
+// sixth order in time). A second-order transition with the noise by the trapezoid fails both, even at 0.05-s steps
+// (2.5e-3 and 4.2e-3).
 #include "service/adjust/error_dynamics.hpp"
 #include "service/nav/attitude.hpp"
 #include "tests/adjust/model_step.hpp"
@@ -14,7 +14,9 @@
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
 
 namespace {
 
@@ -117,30 +119,46 @@ double relative_error(const Eigen::MatrixXd &got, const Eigen::MatrixXd &want) {
 TEST(ErrorTransition, StepsOfANodeIntervalComposeToTheExactModel) {
     const double T = 1.0;
     const Discrete want = exact(dynamics(nominal(T)), T);
+    ASSERT_TRUE(want.Phi.allFinite());
+    const ErrorMatrix I = ErrorMatrix::Identity();
     for (const int steps : {4, 20}) { // 0.25-s steps (kMaxStep_s), and 0.05-s ones
         const Discrete got = composed(T, steps);
         SCOPED_TRACE(steps);
-        // the transition: position and velocity from velocity, attitude and the sensor errors (the coupling of a gyro
-        // bias into position is third order in T, the one the discretization truncates first)
-        EXPECT_LT(relative_error(got.Phi.block<3, 18>(0, 3), want.Phi.block<3, 18>(0, 3)), 1e-6);
-        EXPECT_LT(relative_error(got.Phi.block<6, 15>(3, 6), want.Phi.block<6, 15>(3, 6)), 1e-6);
-        EXPECT_LT(relative_error(got.Phi.block<3, 3>(0, 12), want.Phi.block<3, 3>(0, 12)), 1e-6);
-        EXPECT_LT(relative_error(got.Phi.bottomRightCorner<3, 3>(), want.Phi.bottomRightCorner<3, 3>()), 1e-12);
+        // the transition: the navigation rows' couplings (Phi - I) on their largest, and a gyro bias into position
+        // on its own (third order in T, the term a truncation cuts first)
+        const double couplings =
+            relative_error(got.Phi.topRows<kSensorErrorStates>() - I.topRows<kSensorErrorStates>(),
+                           want.Phi.topRows<kSensorErrorStates>() - I.topRows<kSensorErrorStates>());
+        const double gyro_to_position = relative_error(got.Phi.block<3, 3>(0, 12), want.Phi.block<3, 3>(0, 12));
+        const double decay = relative_error(got.Phi.bottomRightCorner<3, 3>(), want.Phi.bottomRightCorner<3, 3>());
+        std::printf("%2d steps: couplings %.2g, gyro bias to position %.2g, DGPS decay %.2g\n", steps, couplings,
+                    gyro_to_position, decay);
+        EXPECT_LT(couplings, 1e-6);
+        EXPECT_LT(gyro_to_position, 1e-6);
+        EXPECT_LT(decay, 1e-12);
         for (int g = 0; g < kNoiseGroups; ++g) {
             SCOPED_TRACE(g);
             const ErrorMatrix &q = want.Q[static_cast<std::size_t>(g)];
             const ErrorMatrix &p = got.Q[static_cast<std::size_t>(g)];
+            ASSERT_TRUE(q.allFinite());
+            const double scale = q.cwiseAbs().maxCoeff();
+            ASSERT_GT(scale, 0.0);
             // each block of the noise the group puts in position, velocity and attitude, the biases and the DGPS
-            // errors on its own scale (a bias walk's noise in position is ~T^4 of its own); blocks the group does not
-            // reach are zero but for the exponential's rounding
+            // errors on its own scale (a bias walk's noise in position is ~T^4 of its own); the blocks the group does
+            // not reach (zero but for the exponential's rounding) zero in the steps too
+            double worst = 0.0;
             for (int r = 0; r < kErrorStates; r += 3) {
                 for (int c = 0; c < kErrorStates; c += 3) {
-                    if (q.block<3, 3>(r, c).cwiseAbs().maxCoeff() > 1e-12 * q.cwiseAbs().maxCoeff()) {
-                        EXPECT_LT(relative_error(p.block<3, 3>(r, c), q.block<3, 3>(r, c)), 2e-3)
-                            << "block " << r << "," << c;
+                    if (q.block<3, 3>(r, c).cwiseAbs().maxCoeff() > 1e-12 * scale) {
+                        worst = std::max(worst, relative_error(p.block<3, 3>(r, c), q.block<3, 3>(r, c)));
+                    } else {
+                        const double stray = p.block<3, 3>(r, c).cwiseAbs().maxCoeff();
+                        EXPECT_LE(stray, 1e-12 * scale) << "block " << r << "," << c << " the group does not reach";
                     }
                 }
             }
+            std::printf("  group %d: noise within %.2g\n", g, worst);
+            EXPECT_LT(worst, 2e-3);
         }
     }
 }
