@@ -25,9 +25,6 @@ using namespace geotraj::adjust;
 // The DGPS errors' correlation time.
 constexpr double kTau_s = 60.0;
 
-// The nominal of a banked, climbing turn (model_step.hpp), held for the step: the model with its nominal constant.
-NominalStep nominal(double h_s) { return test::banked_climbing_step(h_s); }
-
 // The continuous model of error_dynamics.hpp.
 ErrorMatrix dynamics(const NominalStep &s) {
     ErrorMatrix F = ErrorMatrix::Zero();
@@ -78,16 +75,16 @@ struct Discrete {
 };
 
 // Van Loan: exp([-F W; 0 F^T] T) = [. E12; 0 E22] gives Phi = E22^T and Q = Phi E12.
+using Augmented = Eigen::Matrix<double, 2 * kErrorStates, 2 * kErrorStates>;
 Discrete exact(const ErrorMatrix &F, double T) {
     Discrete d;
     const std::array<ErrorMatrix, kNoiseGroups> W = noise_inputs();
     for (int g = 0; g < kNoiseGroups; ++g) {
-        Eigen::Matrix<double, 2 * kErrorStates, 2 *kErrorStates> A =
-            Eigen::Matrix<double, 2 * kErrorStates, 2 * kErrorStates>::Zero();
+        Augmented A = Augmented::Zero();
         A.topLeftCorner<kErrorStates, kErrorStates>() = -F * T;
         A.topRightCorner<kErrorStates, kErrorStates>() = W[static_cast<std::size_t>(g)] * T;
         A.bottomRightCorner<kErrorStates, kErrorStates>() = F.transpose() * T;
-        const Eigen::Matrix<double, 2 * kErrorStates, 2 *kErrorStates> E = A.exp();
+        const Augmented E = A.exp();
         d.Phi = E.bottomRightCorner<kErrorStates, kErrorStates>().transpose();
         d.Q[static_cast<std::size_t>(g)] = d.Phi * E.topRightCorner<kErrorStates, kErrorStates>();
     }
@@ -96,7 +93,7 @@ Discrete exact(const ErrorMatrix &F, double T) {
 
 // n steps of error_transition composed: Phi <- Phi_s Phi, Q <- Phi_s Q Phi_s^T + Q_s.
 Discrete composed(double T, int n) {
-    const ErrorTransition t = error_transition(nominal(T / n), kTau_s);
+    const ErrorTransition t = error_transition(test::banked_climbing_step(T / n), kTau_s);
     Discrete d;
     for (ErrorMatrix &q : d.Q) {
         q.setZero();
@@ -118,7 +115,7 @@ double relative_error(const Eigen::MatrixXd &got, const Eigen::MatrixXd &want) {
 
 TEST(ErrorTransition, StepsOfANodeIntervalComposeToTheExactModel) {
     const double T = 1.0;
-    const Discrete want = exact(dynamics(nominal(T)), T);
+    const Discrete want = exact(dynamics(test::banked_climbing_step(T)), T);
     ASSERT_TRUE(want.Phi.allFinite());
     const ErrorMatrix I = ErrorMatrix::Identity();
     for (const int steps : {4, 20}) { // 0.25-s steps (kMaxStep_s), and 0.05-s ones

@@ -6,7 +6,6 @@
 #include "service/adjust/smoother_nodes.hpp"
 #include "tests/adjust/model_step.hpp"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <random>
