@@ -3,6 +3,7 @@
 # flights as LCM log files.
 # May use: client/trajectory, client/cli, storage, service/nav, service/adjust, lcmtypes.
 add_library(geotraj_client_formats
+    decimal_text.cpp
     event_times.cpp
     events_csv.cpp
     file_time.cpp

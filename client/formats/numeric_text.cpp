@@ -72,10 +72,11 @@ std::string format_number(double v) {
 
 namespace {
 
-// The numbers of one line (up to a '#'), separated by white space or one comma.
-std::vector<double> parse_fields(std::string_view line, const std::string &path, int line_no) {
+// The numbers of one line (up to a '#'), separated by white space or one comma, into `values`
+// (whose storage the next line reuses).
+void parse_fields(std::string_view line, const std::string &path, int line_no, std::vector<double> &values) {
     std::string_view rest = line.substr(0, line.find('#'));
-    std::vector<double> values;
+    values.clear();
     std::size_t i = 0;
     bool after_comma = false; // a field must follow
     while (true) {
@@ -87,7 +88,7 @@ std::vector<double> parse_fields(std::string_view line, const std::string &path,
                 throw line_error(path, line_no, "empty field between commas");
             }
             if (i == rest.size()) {
-                return values;
+                return;
             }
             ++i;
             after_comma = true;
@@ -175,8 +176,9 @@ void reserve_for_file(TextRows &rows, const std::string &path, std::size_t line_
 TextRows read_numeric_rows(const std::string &path, const std::vector<int> &column_counts) {
     std::ifstream in = open_text(path);
     TextRows rows;
+    std::vector<double> values;
     for_each_line(in, path, [&](const std::string &line, int line_no, bool) {
-        const std::vector<double> values = parse_fields(line, path, line_no);
+        parse_fields(line, path, line_no, values);
         const TextRow row{line_no, values};
         if (row.values.empty()) {
             return;
@@ -214,6 +216,7 @@ TextRows read_captured_rows(const std::string &path, int column_count, std::size
     TextRows rows;
     bool first = true;
     std::size_t partial = 0;
+    std::vector<double> values;
     for_each_line(in, path, [&](const std::string &line, int line_no, bool unterminated) {
         if (is_blank(line)) {
             return;
@@ -223,7 +226,7 @@ TextRows read_captured_rows(const std::string &path, int column_count, std::size
             ++partial;
             return;
         }
-        const std::vector<double> values = parse_fields(line, path, line_no);
+        parse_fields(line, path, line_no, values);
         if (static_cast<int>(values.size()) != column_count) {
             throw line_error(path, line_no,
                              "expected " + std::to_string(column_count) + " numbers, found " +

@@ -1,5 +1,7 @@
 #include "client/formats/trajectory_csv.hpp"
 
+#include "client/formats/decimal_text.hpp"
+
 #include "service/nav/attitude.hpp"
 #include "service/nav/time.hpp"
 
@@ -19,15 +21,22 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-// Appends numbers as printf would format them ("%.Nf", "%.Ng"; std::to_chars with a precision
-// is specified as printf in the C locale), several times faster than snprintf.
+// Appends numbers as printf would format them ("%.Nf", "%.Ng"; decimal_text.hpp).
 class RowText {
 public:
-    void fixed(double v, int decimals) { put(v, std::chars_format::fixed, decimals); }
-    void general(double v, int digits) { put(v, std::chars_format::general, digits); }
+    void fixed(double v, int decimals) { put(append_fixed(end(), buf_ + sizeof buf_, v, decimals)); }
+    void general(double v, int digits) { put(append_general(end(), buf_ + sizeof buf_, v, digits)); }
     void integer(int64_t v) {
         const auto r = std::to_chars(end(), buf_ + sizeof buf_, v);
-        n_ = static_cast<std::size_t>(r.ptr - buf_);
+        put(r.ec == std::errc() ? r.ptr : nullptr);
+    }
+    // v as `width` digits, zeros in front (0 <= v < 10^width)
+    void zero_padded(int64_t v, int width) {
+        const std::size_t n = std::min(static_cast<std::size_t>(width), sizeof buf_ - n_);
+        for (std::size_t i = n; i-- > 0; v /= 10) {
+            buf_[n_ + i] = static_cast<char>('0' + v % 10);
+        }
+        n_ += n;
     }
     void text(std::string_view t) {
         const std::size_t k = std::min(t.size(), sizeof buf_ - n_);
@@ -39,10 +48,10 @@ public:
 
 private:
     char *end() { return buf_ + n_; }
-    void put(double v, std::chars_format f, int precision) {
-        const auto r = std::to_chars(end(), buf_ + sizeof buf_, v, f, precision);
-        if (r.ec == std::errc()) {
-            n_ = static_cast<std::size_t>(r.ptr - buf_);
+    // the end of what was appended (nullptr: no room, nothing appended)
+    void put(const char *appended_end) {
+        if (appended_end != nullptr) {
+            n_ = static_cast<std::size_t>(appended_end - buf_);
         }
     }
     char buf_[640];
@@ -66,9 +75,8 @@ std::string csv_row(const adjust::TrajectoryEpoch &epoch, std::string_view posit
     r.integer(week);
     r.comma();
     r.integer(sow_us / nav::kMicrosPerSecond);
-    char micros[16];
-    std::snprintf(micros, sizeof micros, ".%06d", static_cast<int>(sow_us % nav::kMicrosPerSecond));
-    r.text(micros);
+    r.text(".");
+    r.zero_padded(sow_us % nav::kMicrosPerSecond, 6);
     r.comma();
     r.text(position);
     for (int i = 0; i < 3; ++i) {
@@ -145,8 +153,8 @@ void TrajectoryCsvWriter::fail() const {
 }
 
 void TrajectoryCsvWriter::write(const adjust::TrajectoryEpoch &epoch) {
-    const std::string row = trajectory_csv_row(epoch);
-    if (std::fprintf(file_, "%s\n", row.c_str()) < 0) {
+    const std::string row = trajectory_csv_row(epoch) + '\n';
+    if (std::fwrite(row.data(), 1, row.size(), file_) != row.size()) {
         fail();
     }
 }

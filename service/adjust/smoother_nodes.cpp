@@ -60,20 +60,15 @@ constexpr int kKept = kDgpsErrorStates - kMoved;
 
 // Throws unless Phi has the nodes' shape (transition_product in smoother_nodes.hpp).
 void require_transition_shape(const ErrorMatrix &Phi) {
-    // element by element: it runs at every node of every filter and smoother run
+    // block by block, each compared whole: it runs at every node of every filter and smoother run
     const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
-    bool shaped = true;
-    for (int j = 0; j < kErrorStates && shaped; ++j) {
-        for (int i = 0; i < kMoved; ++i) {
-            shaped = shaped && (j < kDgpsErrorStates || Phi(i, j) == 0.0);
-        }
-        for (int i = kMoved; i < kDgpsErrorStates; ++i) {
-            shaped = shaped && Phi(i, j) == (i == j ? 1.0 : 0.0);
-        }
-        for (int i = kDgpsErrorStates; i < kErrorStates; ++i) {
-            shaped = shaped && Phi(i, j) == (i == j ? d : 0.0);
-        }
-    }
+    const auto zero = [](const auto &block) { return (block.array() == 0.0).all(); };
+    using Kept = Eigen::Matrix<double, kKept, kKept>;
+    const bool shaped = zero(Phi.topRightCorner<kMoved, 3>()) && zero(Phi.block<kKept, kMoved>(kMoved, 0)) &&
+                        (Phi.block<kKept, kKept>(kMoved, kMoved).array() == Kept::Identity().array()).all() &&
+                        zero(Phi.block<kKept, 3>(kMoved, kDgpsErrorStates)) &&
+                        zero(Phi.bottomLeftCorner<3, kDgpsErrorStates>()) &&
+                        (Phi.bottomRightCorner<3, 3>().array() == (d * Eigen::Matrix3d::Identity()).array()).all();
     if (!shaped) {
         throw std::logic_error("transition_product: a transition not of the error model's shape");
     }
@@ -88,23 +83,38 @@ ErrorMatrix shaped_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
     return out;
 }
 
-// M Phi by the blocks of a Phi of the nodes' shape (not checked here): the navigation states'
-// columns of M times the first rows of Phi, plus M's own columns where Phi keeps them.
-ErrorMatrix shaped_right_product(const ErrorMatrix &M, const ErrorMatrix &Phi) {
-    ErrorMatrix out;
-    out.leftCols<kDgpsErrorStates>().noalias() = M.leftCols<kMoved>() * Phi.topLeftCorner<kMoved, kDgpsErrorStates>();
-    out.middleCols<kKept>(kMoved) += M.middleCols<kKept>(kMoved);
-    out.rightCols<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * M.rightCols<3>();
-    return out;
+using NavigationColumns = Eigen::Matrix<double, kErrorStates, kMoved>;
+using MovedBlock = Eigen::Matrix<double, kDgpsErrorStates, kDgpsErrorStates>;
+
+// The lower triangle of a block copied into its upper one.
+template <typename Block> void mirror_lower(Block &&m) {
+    m.template triangularView<Eigen::StrictlyUpper>() = m.transpose();
 }
 
 } // namespace
 
 ErrorMatrix back_propagated_information(const ErrorMatrix &Phi, const ErrorMatrix &N) {
     require_transition_shape(Phi);
-    // (N Phi)^T = Phi^T N for a symmetric N
-    const ErrorMatrix PhiTN = shaped_right_product(N, Phi).transpose();
-    return symmetric(shaped_right_product(PhiTN, Phi));
+    // Phi = [T; 0 I 0; 0 0 d I] with T its navigation rows (transition_product): Phi^T N Phi by
+    // those blocks, for a symmetric N. Y = N Phi in the columns before the DGPS errors' is N's
+    // navigation columns times T plus N's own columns where Phi keeps them.
+    const auto T = Phi.topLeftCorner<kMoved, kDgpsErrorStates>();
+    const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
+    Eigen::Matrix<double, kErrorStates, kDgpsErrorStates> Y;
+    Y.noalias() = N.leftCols<kMoved>() * T;
+    Y.rightCols<kKept>() += N.middleCols<kKept>(kMoved);
+    ErrorMatrix out;
+    // Phi^T Y: T^T times Y's navigation rows, plus Y's own rows where Phi keeps them
+    MovedBlock top;
+    top.noalias() = T.transpose() * Y.topRows<kMoved>();
+    top.bottomRows<kKept>() += Y.middleRows<kKept>(kMoved);
+    out.topLeftCorner<kDgpsErrorStates, kDgpsErrorStates>() = 0.5 * (top + top.transpose());
+    // the DGPS errors' rows: d times Y's; their columns by symmetry
+    out.bottomLeftCorner<3, kDgpsErrorStates>() = d * Y.bottomRows<3>();
+    out.topRightCorner<kDgpsErrorStates, 3>() = out.bottomLeftCorner<3, kDgpsErrorStates>().transpose();
+    out.bottomRightCorner<3, 3>() = (d * d) * N.bottomRightCorner<3, 3>();
+    mirror_lower(out.bottomRightCorner<3, 3>());
+    return out;
 }
 
 ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
@@ -114,8 +124,26 @@ ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
 
 ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P) {
     require_transition_shape(Phi);
-    const ErrorMatrix PhiP = shaped_product(Phi, P);
-    return symmetric(shaped_product(Phi, PhiP.transpose()));
+    // Phi P Phi^T by the blocks of Phi = [T; 0 I 0; 0 0 d I] (transition_product), for a
+    // symmetric P. X = P Phi^T in the navigation columns is P T^T; Phi's other rows keep P's
+    // rows (d times for the DGPS errors), so that only the navigation block is a second product.
+    const auto T = Phi.topLeftCorner<kMoved, kDgpsErrorStates>();
+    const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
+    NavigationColumns X;
+    X.noalias() = P.leftCols<kDgpsErrorStates>() * T.transpose();
+    ErrorMatrix out;
+    const Eigen::Matrix<double, kMoved, kMoved> nn = T * X.topRows<kDgpsErrorStates>();
+    out.topLeftCorner<kMoved, kMoved>() = 0.5 * (nn + nn.transpose());
+    out.block<kKept, kMoved>(kMoved, 0) = X.middleRows<kKept>(kMoved);
+    out.bottomLeftCorner<3, kMoved>() = d * X.bottomRows<3>();
+    out.block<kKept, kKept>(kMoved, kMoved) = P.block<kKept, kKept>(kMoved, kMoved);
+    out.block<3, kKept>(kDgpsErrorStates, kMoved) = d * P.block<3, kKept>(kDgpsErrorStates, kMoved);
+    out.bottomRightCorner<3, 3>() = (d * d) * P.bottomRightCorner<3, 3>();
+    // the upper triangle by symmetry
+    mirror_lower(out.bottomRightCorner<kErrorStates - kMoved, kErrorStates - kMoved>());
+    out.topRightCorner<kMoved, kErrorStates - kMoved>() =
+        out.bottomLeftCorner<kErrorStates - kMoved, kMoved>().transpose();
+    return out;
 }
 
 Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s) {

@@ -20,6 +20,7 @@ target_link_libraries(client_trajectory_test PRIVATE geotraj_client_trajectory g
 target_include_directories(client_trajectory_test SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
 
 geotraj_test(client_formats_test
+    formats/decimal_text_test.cpp
     formats/event_times_test.cpp
     formats/imu_rates_test.cpp
     formats/malformed_input_test.cpp
