@@ -127,6 +127,7 @@ std::vector<std::string> setting_keys() {
             "max_iterations",
             "convergence_tolerance",
             "design_reuse_std",
+            "design_rate_hz",
             "output_rate_hz",
             "max_imu_gap_s",
             "gnss_time_offset_ms",
@@ -214,6 +215,8 @@ void apply_setting(AdjustConfig &c, std::string_view key, std::string_view value
         c.convergence_tolerance = parse_double(key, value);
     } else if (key == "design_reuse_std") {
         c.design_reuse_std = parse_double(key, value);
+    } else if (key == "design_rate_hz") {
+        c.design_rate_hz = parse_double(key, value);
     } else if (key == "output_rate_hz") {
         c.output_rate_hz = parse_double(key, value);
     } else if (key == "max_imu_gap_s") {
@@ -361,6 +364,7 @@ void validate(const AdjustConfig &c) {
     require(c.max_iterations >= 1, "max_iterations must be at least 1");
     require(c.convergence_tolerance > 0.0, "convergence_tolerance must be positive");
     require(c.design_reuse_std >= 0.0, "design_reuse_std must not be negative");
+    require(c.design_rate_hz >= 0.0, "design_rate_hz must not be negative");
     require(c.output_rate_hz >= 0.0, "output_rate_hz must not be negative");
     require(c.max_imu_gap_s > 0.0, "max_imu_gap_s must be positive");
     require(std::abs(c.gnss_time_offset_s) <= 1.0, "gnss_time_offset_ms must lie within -1000 and 1000");

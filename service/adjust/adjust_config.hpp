@@ -105,6 +105,10 @@ struct AdjustConfig {
     // The smoother's relinearizations keep their nodes' transitions by the same rule
     // (smoother.cpp, NodeRefresher).
     double design_reuse_std = 3.0;
+    // The rate of the copies that build the design matrix, Hz: IMU data at a higher rate are
+    // summed into steps of at least 1/design_rate_hz for them (arc_pass.cpp, DesignSteps); the
+    // misclosures still come from the nominal at every sample. 0: every copy at every sample.
+    double design_rate_hz = 100.0;
 
     // Output rate of the trajectory, Hz; 0 = every IMU sample.
     double output_rate_hz = 0.0;

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <span>
 
 namespace geotraj::adjust {
 
@@ -67,6 +69,7 @@ struct Copies {
     nav::LockstepCopies ins;
     std::vector<double> step; // perturbation of copy c (unused for 0)
     std::vector<int> col;
+    nav::ImuErrors errors0; // copy 0's sensor errors (the nominal's)
 };
 
 Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const UnknownLayout &layout, bool states_only,
@@ -89,7 +92,7 @@ Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const 
         step.push_back(sensor_error_step(m));
         col.push_back(layout.local_param_column(m));
     }
-    return Copies{nav::LockstepCopies(initial, copy_errors, scheme), std::move(step), std::move(col)};
+    return Copies{nav::LockstepCopies(initial, copy_errors, scheme), std::move(step), std::move(col), errors};
 }
 
 // The states of all copies at time t (interpolated between their last two states).
@@ -113,8 +116,10 @@ Eigen::Matrix<double, 9, Eigen::Dynamic> state_jacobian(const std::vector<nav::N
     return J;
 }
 
-// One DGPS epoch: predicted antenna position (and velocity) of every copy, differenced.
-ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std::size_t j,
+// One DGPS epoch: the misclosure at the nominal's predicted antenna position (and velocity),
+// the design matrix from every copy's prediction differenced to copy 0's (the nominal itself,
+// or the reference of copies mechanized in coarser steps: DesignSteps).
+ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std::size_t j, const nav::NavState &nominal,
                                const std::vector<nav::NavState> &x, const Copies &c, const Eigen::Vector3d &w_ib_b) {
     const nav::DgpsFix &fix = ctx.input.dgps[j];
     const UnknownLayout &layout = ctx.layout;
@@ -125,18 +130,17 @@ ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std:
     row.A = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, layout.arc_block() + layout.shared());
     const Eigen::Vector3d &l_b = est.lever_arm_b;
 
-    const Eigen::Matrix3d C0 = x[0].q_bn.toRotationMatrix();
-    const nav::Geodetic antenna = nav::lever_arm_position(x[0].pos, C0, l_b);
+    const Eigen::Matrix3d C_nominal = nominal.q_bn.toRotationMatrix();
+    const nav::Geodetic antenna = nav::lever_arm_position(nominal.pos, C_nominal, l_b);
     // misclosure, observed minus computed, NED metres at the computed antenna
     row.l.head<3>() = position_difference_ned(fix.pos, antenna);
     const double scale = ctx.config.dgps_std_scale;
     row.w.head<3>() = (scale * fix.std_ned_m).cwiseAbs2().cwiseInverse();
-    Eigen::Vector3d v_ant0 = Eigen::Vector3d::Zero();
     if (with_vel) {
-        v_ant0 = nav::lever_arm_velocity_n(x[0].pos, x[0].vel_n, C0, w_ib_b, l_b);
-        row.l.tail<3>() = fix.vel_n - v_ant0;
+        row.l.tail<3>() = fix.vel_n - nav::lever_arm_velocity_n(nominal.pos, nominal.vel_n, C_nominal, w_ib_b, l_b);
         row.w.tail<3>() = (scale * fix.std_vel_ned_mps).cwiseAbs2().cwiseInverse();
     }
+    const Eigen::Matrix3d C0 = x[0].q_bn.toRotationMatrix();
     for (std::size_t k = 1; k < x.size(); ++k) {
         const Eigen::Matrix3d Ck = x[k].q_bn.toRotationMatrix();
         const Eigen::Index col = c.col[k];
@@ -149,9 +153,9 @@ ObservationRow observation_row(const PassContext &ctx, const Estimate &est, std:
     if (layout.lever_arm) {
         // the lever arm enters linearly: d(x_ant)/d(l_b) = C_bn, d(v_ant)/d(l_b) = C_bn [w x]
         const Eigen::Index col = layout.arc_block() + layout.lever_arm_offset();
-        row.A.block<3, 3>(0, col) = C0;
+        row.A.block<3, 3>(0, col) = C_nominal;
         if (with_vel) {
-            row.A.block<3, 3>(3, col) = C0 * nav::skew(w_ib_b);
+            row.A.block<3, 3>(3, col) = C_nominal * nav::skew(w_ib_b);
         }
     }
     return row;
@@ -221,6 +225,40 @@ TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &
     return e;
 }
 
+// The raw samples summed into the steps of the copies that build the design matrix, each at
+// least 1/design_rate_hz long (to the nearest sample). The sums are exact increments of the
+// longer interval; what the steps lose is the coning and sculling within them, alike in every
+// copy, so that the copies' differences, the partial derivatives, keep to the second order in
+// that loss (and the sensor errors, linear in the increments and the interval, enter the sums
+// exactly). The misclosures come from the nominal at every sample.
+class DesignSteps {
+public:
+    explicit DesignSteps(double design_rate_hz) : step_s_(design_rate_hz > 0.0 ? 1.0 / design_rate_hz : 0.0) {}
+    // Whether steps of this length sum samples of interval dt_s at all.
+    bool sums(double dt_s) const { return step_s_ >= 1.5 * dt_s; }
+    // Adds a raw sample; true once the step is complete (then take it).
+    bool add(const nav::ImuSample &s) {
+        sum_.utime = s.utime;
+        sum_.dt_s += s.dt_s;
+        sum_.dtheta_b += s.dtheta_b;
+        sum_.dvel_b += s.dvel_b;
+        ++samples_;
+        return sum_.dt_s >= step_s_ - 0.5 * s.dt_s;
+    }
+    bool empty() const { return samples_ == 0; }
+    nav::ImuSample take() {
+        nav::ImuSample out = sum_;
+        sum_ = {};
+        samples_ = 0;
+        return out;
+    }
+
+private:
+    double step_s_;
+    nav::ImuSample sum_;
+    int samples_ = 0;
+};
+
 void reset_normals(const UnknownLayout &layout, ArcLinearization &lin) {
     const int B = layout.arc_block(), S = layout.shared();
     lin.N_aa = Eigen::MatrixXd::Zero(B, B);
@@ -264,8 +302,21 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
 
     nav::NavState x0 = est.arc_initial[static_cast<std::size_t>(arc_index)];
     x0.utime = arc.start_utime;
+    // The copies that differentiate; in steps of 1/design_rate_hz when that sums samples (then a
+    // nominal of their own steps is their copy 0, and the nominal of the misclosures is
+    // mechanized apart at every sample), else at every sample with the nominal as their copy 0.
+    DesignSteps design_steps(ctx.config.design_rate_hz);
+    const bool coarse = !ctx.nominal_only && output == nullptr && arc.imu_end > arc.imu_begin &&
+                        design_steps.sums(imu[arc.imu_begin].dt_s);
     Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only, ctx.nominal_only,
                            ctx.config.scheme);
+    std::optional<nav::LockstepCopies> fine;
+    if (coarse) {
+        fine.emplace(std::span<const nav::NavState>(&x0, 1), std::span<const nav::ImuErrors>(&c.errors0, 1),
+                     ctx.config.scheme);
+    }
+    const nav::LockstepCopies &nominal = fine ? *fine : c.ins; // its copy 0
+    auto nominal_at = [&](int64_t t) { return interpolate_state(nominal.previous(0), nominal.state(0), t); };
 
     std::size_t j = arc.dgps_begin;
     // DGPS at the arc's start (first arc of a stretch only): the initial states themselves.
@@ -279,7 +330,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     Eigen::Vector3d w_ib_b = imu[arc.imu_begin].dtheta_b / imu[arc.imu_begin].dt_s;
     while (j < arc.dgps_end && dgps[j].utime <= arc.start_utime) {
         current_states();
-        lin.rows.push_back(observation_row(ctx, est, j, x_now, c, w_ib_b));
+        lin.rows.push_back(observation_row(ctx, est, j, x0, x_now, c, w_ib_b));
         if (!ctx.rejected[j]) {
             accumulate(lin, lin.rows.back());
         }
@@ -320,11 +371,22 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     int64_t last_output_slot = -1;
     for (std::size_t i = arc.imu_begin; i < arc.imu_end; ++i) {
         const nav::ImuSample &s = imu[i];
-        c.ins.advance(s);
+        if (fine) {
+            fine->advance(s);
+            if (design_steps.add(s)) {
+                c.ins.advance(design_steps.take());
+            }
+        } else {
+            c.ins.advance(s);
+        }
         w_ib_b = s.dtheta_b / s.dt_s;
 
         while (j < arc.dgps_end && dgps[j].utime <= s.utime) {
-            lin.rows.push_back(observation_row(ctx, est, j, states_at(c, dgps[j].utime), c, w_ib_b));
+            if (!design_steps.empty()) { // a step ends at the fix's sample
+                c.ins.advance(design_steps.take());
+            }
+            lin.rows.push_back(
+                observation_row(ctx, est, j, nominal_at(dgps[j].utime), states_at(c, dgps[j].utime), c, w_ib_b));
             if (!ctx.rejected[j]) {
                 accumulate(lin, lin.rows.back());
             }
@@ -342,7 +404,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
         }
         const double t_rel = static_cast<double>(s.utime - arc.start_utime) * 1e-6;
         if (t_rel >= noise_samples.back().t_s + 1.0 || i + 1 == arc.imu_end) {
-            const Eigen::Matrix3d C = c.ins.state(0).q_bn.toRotationMatrix();
+            const Eigen::Matrix3d C = nominal.state(0).q_bn.toRotationMatrix();
             noise_samples.push_back({t_rel, C, C * dv_acc / dt_acc, bridged_pos_var, bridged_vel_var, bridged_att_var});
             dv_acc.setZero();
             dt_acc = 0.0;
@@ -360,8 +422,11 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     }
     noise_samples.front().f_n = noise_samples.size() > 1 ? noise_samples[1].f_n : Eigen::Vector3d::Zero();
 
+    if (!design_steps.empty()) {
+        c.ins.advance(design_steps.take());
+    }
     current_states();
-    lin.end_state = x_now[0];
+    lin.end_state = nominal.state(0);
     lin.J_end = state_jacobian(x_now, c, layout);
     lin.noise = propagate_process_noise(noise_samples, ctx.config);
     for (const auto &ns : noise_samples) {

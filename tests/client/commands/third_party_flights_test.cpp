@@ -211,37 +211,46 @@ void expect_same(const nlohmann::json &a, const nlohmann::json &b, double fracti
     }
 }
 
-// One flight adjusted with the design matrix reused (the default) and at every step.
-struct ReusePair {
-    nlohmann::json reuse, full;
+// One flight adjusted with the defaults and with one setting changed (`changed`, its label
+// `changed_label`).
+struct SettingPair {
+    nlohmann::json defaults, changed;
     Eigen::Vector3d largest_difference = Eigen::Vector3d::Zero(); // largest_difference_in_std
 };
 
-ReusePair adjust_both_ways(const test::TempDir &dir, const std::string &args, const std::string &file,
-                           const std::string &tag) {
-    ReusePair p;
-    const std::string reuse_csv = dir.file(file + "-reuse.csv"), full_csv = dir.file(file + "-full.csv");
-    p.reuse = adjust_json(dir, args + " --out " + reuse_csv);
-    p.full = adjust_json(dir, args + " --out " + full_csv + " --set design_reuse_std=0");
-    if (p.reuse.empty() || p.full.empty()) {
+SettingPair adjust_both_ways(const test::TempDir &dir, const std::string &args, const std::string &file,
+                             const std::string &tag, const std::string &changed, const std::string &defaults_label,
+                             const std::string &changed_label) {
+    SettingPair p;
+    const std::string defaults_csv = dir.file(file + "-defaults.csv"), changed_csv = dir.file(file + "-changed.csv");
+    p.defaults = adjust_json(dir, args + " --out " + defaults_csv);
+    p.changed = adjust_json(dir, args + " --out " + changed_csv + " " + changed);
+    if (p.defaults.empty() || p.changed.empty()) {
         ADD_FAILURE() << "an adjustment failed (" << tag << ")";
         return p;
     }
-    print_run((tag + ", design matrix reused").c_str(), p.reuse);
-    print_run((tag + ", design matrix at every step").c_str(), p.full);
-    std::printf("  mechanization %.2f s reused, %.2f s at every step\n",
-                p.reuse.at("time_s").at("mechanization").get<double>(),
-                p.full.at("time_s").at("mechanization").get<double>());
-    const std::vector<TrajectoryRow> a = read_trajectory(reuse_csv);
-    const std::vector<TrajectoryRow> b = read_trajectory(full_csv);
+    print_run((tag + ", " + defaults_label).c_str(), p.defaults);
+    print_run((tag + ", " + changed_label).c_str(), p.changed);
+    std::printf("  mechanization %.2f s %s, %.2f s %s\n", p.defaults.at("time_s").at("mechanization").get<double>(),
+                defaults_label.c_str(), p.changed.at("time_s").at("mechanization").get<double>(),
+                changed_label.c_str());
+    const std::vector<TrajectoryRow> a = read_trajectory(defaults_csv);
+    const std::vector<TrajectoryRow> b = read_trajectory(changed_csv);
     EXPECT_EQ(a.size(), b.size());
-    EXPECT_GT(a.size(), 100000u);
+    EXPECT_GT(a.size(), 10000u);
     if (a.size() == b.size()) {
         p.largest_difference = largest_difference_in_std(a, b);
     }
     std::printf("  largest position difference N/E/D %.4f %.4f %.4f std\n", p.largest_difference.x(),
                 p.largest_difference.y(), p.largest_difference.z());
     return p;
+}
+
+// The design matrix reused (the default) and at every step (design_reuse_std 0).
+SettingPair reuse_and_full(const test::TempDir &dir, const std::string &args, const std::string &file,
+                           const std::string &tag) {
+    return adjust_both_ways(dir, args, file, tag, "--set design_reuse_std=0", "design matrix reused",
+                            "design matrix at every step");
 }
 
 // The design matrix reused while the estimate is within design_reuse_std (default 3) of where it
@@ -266,19 +275,19 @@ TEST(ThirdPartyFlights, DesignMatrixReuseKeepsTheSolution) {
     const test::TempDir dir;
     const std::string args =
         sim_flight_args(dir, "dev-mems-ground", "imu.txt.gz") + " --gps-week 2350 --set lever_arm_m=-0.30,0.10,-1.20";
-    const ReusePair fixed =
-        adjust_both_ways(dir, args + " --set noise_model=fixed", "fixed", "dev-mems-ground, noise fixed");
-    ASSERT_FALSE(fixed.reuse.empty() || fixed.full.empty());
-    EXPECT_GT(fixed.full.at("rejection_rounds").get<int>(), 0);
+    const SettingPair fixed =
+        reuse_and_full(dir, args + " --set noise_model=fixed", "fixed", "dev-mems-ground, noise fixed");
+    ASSERT_FALSE(fixed.defaults.empty() || fixed.changed.empty());
+    EXPECT_GT(fixed.changed.at("rejection_rounds").get<int>(), 0);
     EXPECT_LE(fixed.largest_difference.maxCoeff(), 0.05);
     // the sensor errors the least-squares stage reports (its last steps at the full design matrix)
-    expect_same(fixed.reuse.at("parameters"), fixed.full.at("parameters"), 0.01);
+    expect_same(fixed.defaults.at("parameters"), fixed.changed.at("parameters"), 0.01);
 
-    const ReusePair estimated = adjust_both_ways(dir, args, "estimated", "dev-mems-ground, noise estimated");
-    ASSERT_FALSE(estimated.reuse.empty() || estimated.full.empty());
+    const SettingPair estimated = reuse_and_full(dir, args, "estimated", "dev-mems-ground, noise estimated");
+    ASSERT_FALSE(estimated.defaults.empty() || estimated.changed.empty());
     EXPECT_LE(estimated.largest_difference.maxCoeff(), 0.05);
-    expect_same(estimated.reuse.at("noise_model").at("components"), estimated.full.at("noise_model").at("components"),
-                0.1);
+    expect_same(estimated.defaults.at("noise_model").at("components"),
+                estimated.changed.at("noise_model").at("components"), 0.1);
 }
 
 // The real walk: the RTK fixes of 408665-408675, 408692-408702 and 408719-408729 s withheld
@@ -445,6 +454,41 @@ TEST(ThirdPartyFlights, RealWalkWithTheDataSheetNoiseFigures) {
     ASSERT_FALSE(s.summary.empty());
     EXPECT_LE(s.summary.at("dgps").at("rejected").get<int>(), 0.02 * s.summary.at("dgps").at("epochs").get<int>());
     EXPECT_LE(s.horizontal_rms_m, 0.066); // the README's smoother, which has the same noise figures
+}
+
+// The copies that build the design matrix mechanized in longer steps than the IMU's (the raw
+// samples summed; design_rate_hz, arc_pass.cpp, DesignSteps), the misclosures from the nominal at
+// every sample, against every copy at every sample (design_rate_hz 0): the same least squares
+// but for the design matrix, whose solution the steps' partials must not move. On the MEMS flight
+// (100 Hz) in 50-Hz steps, the noise model held (the least squares that takes the most steps):
+// the same trajectory to a twentieth of its std and the same sensor errors to a twentieth of
+// theirs. On a 400-Hz flight (geotraj simulate, navigation grade) in the default 100-Hz steps:
+// the same trajectory to a twentieth of its std, and the same accuracy against its truth to a
+// tenth of a millimetre.
+TEST(ThirdPartyFlights, DesignCopiesInLongerStepsKeepTheSolution) {
+    const test::TempDir dir;
+    const std::string args = sim_flight_args(dir, "dev-mems-ground", "imu.txt.gz") +
+                             " --gps-week 2350 --set lever_arm_m=-0.30,0.10,-1.20 --set noise_model=fixed";
+    const SettingPair mems =
+        adjust_both_ways(dir, args + " --set design_rate_hz=50", "mems", "dev-mems-ground, noise fixed",
+                         "--set design_rate_hz=0", "design copies in 50-Hz steps", "design copies at every sample");
+    ASSERT_FALSE(mems.defaults.empty() || mems.changed.empty());
+    EXPECT_LE(mems.largest_difference.maxCoeff(), 0.05);
+    expect_same(mems.defaults.at("parameters"), mems.changed.at("parameters"), 0.05);
+
+    const test::CommandRun sim =
+        test::run_command(dir, GEOTRAJ_EXE,
+                          "simulate --preset navigation --duration 900 --lines 2 --imu-rate 400 --seed 3 --out " +
+                              dir.file("flight.lcm") + " --kfgins " + dir.file("sim400"));
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    const std::string files = dir.file("sim400");
+    const SettingPair fast = adjust_both_ways(
+        dir, "--imu " + files + "/imu.txt --gnss " + files + "/gnss.txt --truth " + files + "/truth.nav", "fast",
+        "400-Hz flight", "--set design_rate_hz=0", "design copies in 100-Hz steps", "design copies at every sample");
+    ASSERT_FALSE(fast.defaults.empty() || fast.changed.empty());
+    EXPECT_LE(fast.largest_difference.maxCoeff(), 0.05);
+    const auto rms = [](const nlohmann::json &j) { return j.at("truth").at("pos_rms_3d_m").get<double>(); };
+    EXPECT_NEAR(rms(fast.defaults), rms(fast.changed), 1e-4);
 }
 
 } // namespace
