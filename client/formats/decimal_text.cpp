@@ -96,9 +96,9 @@ char *append_general(char *first, char *last, double v, int digits) {
     // path takes 1e-4 <= |v| < 10^(P-1): there X0 = floor(log10 |v|) is X, or X - 1 when the
     // rounding carries into the next power, and then "%.(P-1-X0)f" is the same text with one
     // more trailing zero.
-    const int p = std::max(digits, 1);
+    const int p = std::max(digits, 1); // a precision of 0 is taken as 1, a negative one as omitted (6)
     const double a = std::fabs(v);
-    if (p > kMaxGeneralDigits || !(a >= 1e-4 && a < kPow10[p - 1])) {
+    if (digits < 0 || p > kMaxGeneralDigits || !(a >= 1e-4 && a < kPow10[p - 1])) {
         return to_chars_or_null(first, last, v, std::chars_format::general, digits);
     }
     int x0 = -4;

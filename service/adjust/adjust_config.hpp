@@ -107,7 +107,8 @@ struct AdjustConfig {
     double design_reuse_std = 3.0;
     // The rate of the copies that build the design matrix, Hz: IMU data at a higher rate are
     // summed into steps of at least 1/design_rate_hz for them (arc_pass.cpp, DesignSteps); the
-    // misclosures still come from the nominal at every sample. 0: every copy at every sample.
+    // misclosures still come from the nominal at every sample. 0: every copy at every sample
+    // (as with the g-sensitive terms in products of the specific force, which sums do not keep).
     double design_rate_hz = 100.0;
 
     // Output rate of the trajectory, Hz; 0 = every IMU sample.

@@ -229,13 +229,16 @@ TrajectoryEpoch output_epoch(const std::vector<nav::NavState> &x, const Copies &
 // least 1/design_rate_hz long (to the nearest sample). The sums are exact increments of the
 // longer interval; what the steps lose is the coning and sculling within them, alike in every
 // copy, so that the copies' differences, the partial derivatives, keep to the second order in
-// that loss (and the sensor errors, linear in the increments and the interval, enter the sums
-// exactly). The misclosures come from the nominal at every sample.
+// that loss. The sensor errors linear in the increments and the interval (biases, scale factors,
+// the g-sensitive terms in the specific force) enter the sums exactly; those in products of its
+// components (c4..c6 of eq. 17) do not, and with them the copies run at every sample
+// (linearize_arc). The misclosures come from the nominal at every sample.
 class DesignSteps {
 public:
     explicit DesignSteps(double design_rate_hz) : step_s_(design_rate_hz > 0.0 ? 1.0 / design_rate_hz : 0.0) {}
-    // Whether steps of this length sum samples of interval dt_s at all.
-    bool sums(double dt_s) const { return step_s_ >= 1.5 * dt_s; }
+    // Whether steps of this length sum two samples of interval dt_s at least (add completes a
+    // step at step_s_ - dt_s / 2).
+    bool sums(double dt_s) const { return step_s_ > 1.5 * dt_s * (1.0 + 1e-9); }
     // Adds a raw sample; true once the step is complete (then take it).
     bool add(const nav::ImuSample &s) {
         sum_.utime = s.utime;
@@ -305,11 +308,13 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     // The copies that differentiate; in steps of 1/design_rate_hz when that sums samples (then a
     // nominal of their own steps is their copy 0, and the nominal of the misclosures is
     // mechanized apart at every sample), else at every sample with the nominal as their copy 0.
+    const nav::ImuErrors errors = arc_errors(est, layout, arc_index);
+    const bool errors_linear_in_increments =
+        ctx.config.sensor_errors != nav::ImuErrorSet::Full && errors.gyro_g_sens.rightCols<3>().isZero(0.0);
     DesignSteps design_steps(ctx.config.design_rate_hz);
-    const bool coarse = !ctx.nominal_only && output == nullptr && arc.imu_end > arc.imu_begin &&
-                        design_steps.sums(imu[arc.imu_begin].dt_s);
-    Copies c = make_copies(x0, arc_errors(est, layout, arc_index), layout, ctx.states_only, ctx.nominal_only,
-                           ctx.config.scheme);
+    const bool coarse = !ctx.nominal_only && output == nullptr && errors_linear_in_increments &&
+                        arc.imu_end > arc.imu_begin && design_steps.sums(imu[arc.imu_begin].dt_s);
+    Copies c = make_copies(x0, errors, layout, ctx.states_only, ctx.nominal_only, ctx.config.scheme);
     std::optional<nav::LockstepCopies> fine;
     if (coarse) {
         fine.emplace(std::span<const nav::NavState>(&x0, 1), std::span<const nav::ImuErrors>(&c.errors0, 1),
@@ -330,7 +335,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     Eigen::Vector3d w_ib_b = imu[arc.imu_begin].dtheta_b / imu[arc.imu_begin].dt_s;
     while (j < arc.dgps_end && dgps[j].utime <= arc.start_utime) {
         current_states();
-        lin.rows.push_back(observation_row(ctx, est, j, x0, x_now, c, w_ib_b));
+        lin.rows.push_back(observation_row(ctx, est, j, nominal.state(0), x_now, c, w_ib_b));
         if (!ctx.rejected[j]) {
             accumulate(lin, lin.rows.back());
         }

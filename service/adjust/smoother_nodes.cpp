@@ -84,7 +84,8 @@ ErrorMatrix shaped_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
 }
 
 using NavigationColumns = Eigen::Matrix<double, kErrorStates, kMoved>;
-using MovedBlock = Eigen::Matrix<double, kDgpsErrorStates, kDgpsErrorStates>;
+// the states before the DGPS errors': navigation and sensor errors
+using BeforeDgpsBlock = Eigen::Matrix<double, kDgpsErrorStates, kDgpsErrorStates>;
 
 // The lower triangle of a block copied into its upper one.
 template <typename Block> void mirror_lower(Block &&m) {
@@ -105,7 +106,7 @@ ErrorMatrix back_propagated_information(const ErrorMatrix &Phi, const ErrorMatri
     Y.rightCols<kKept>() += N.middleCols<kKept>(kMoved);
     ErrorMatrix out;
     // Phi^T Y: T^T times Y's navigation rows, plus Y's own rows where Phi keeps them
-    MovedBlock top;
+    BeforeDgpsBlock top;
     top.noalias() = T.transpose() * Y.topRows<kMoved>();
     top.bottomRows<kKept>() += Y.middleRows<kKept>(kMoved);
     out.topLeftCorner<kDgpsErrorStates, kDgpsErrorStates>() = 0.5 * (top + top.transpose());

@@ -460,18 +460,18 @@ TEST(ThirdPartyFlights, RealWalkWithTheDataSheetNoiseFigures) {
 // samples summed; design_rate_hz, arc_pass.cpp, DesignSteps), the misclosures from the nominal at
 // every sample, against every copy at every sample (design_rate_hz 0): the same least squares
 // but for the design matrix, whose solution the steps' partials must not move. On the MEMS flight
-// (100 Hz) in 50-Hz steps, the noise model held (the least squares that takes the most steps):
-// the same trajectory to a twentieth of its std and the same sensor errors to a twentieth of
-// theirs. On a 400-Hz flight (geotraj simulate, navigation grade) in the default 100-Hz steps:
-// the same trajectory to a twentieth of its std, and the same accuracy against its truth to a
+// (100 Hz) in 30-Hz steps (three samples, cut short at every DGPS epoch), the noise model held
+// (the least squares that takes the most steps): the same trajectory to a twentieth of its std
+// and the same sensor errors to a twentieth of theirs. On a 400-Hz flight (geotraj simulate, navigation grade) in the
+// default 100-Hz steps: the same trajectory to a twentieth of its std, and the same accuracy against its truth to a
 // tenth of a millimetre.
 TEST(ThirdPartyFlights, DesignCopiesInLongerStepsKeepTheSolution) {
     const test::TempDir dir;
     const std::string args = sim_flight_args(dir, "dev-mems-ground", "imu.txt.gz") +
                              " --gps-week 2350 --set lever_arm_m=-0.30,0.10,-1.20 --set noise_model=fixed";
     const SettingPair mems =
-        adjust_both_ways(dir, args + " --set design_rate_hz=50", "mems", "dev-mems-ground, noise fixed",
-                         "--set design_rate_hz=0", "design copies in 50-Hz steps", "design copies at every sample");
+        adjust_both_ways(dir, args + " --set design_rate_hz=30", "mems", "dev-mems-ground, noise fixed",
+                         "--set design_rate_hz=0", "design copies in 30-Hz steps", "design copies at every sample");
     ASSERT_FALSE(mems.defaults.empty() || mems.changed.empty());
     EXPECT_LE(mems.largest_difference.maxCoeff(), 0.05);
     expect_same(mems.defaults.at("parameters"), mems.changed.at("parameters"), 0.05);

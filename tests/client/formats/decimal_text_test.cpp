@@ -64,13 +64,13 @@ void expect_none(const Mismatches &m, long checked) {
 TEST(DecimalText, RandomValuesOfEveryMagnitudeAsPrintf) {
     std::mt19937_64 rng(20261221);
     std::uniform_real_distribution<double> exponent(-14.0, 17.0);
-    std::uniform_int_distribution<int> precision(0, 14);
+    std::uniform_int_distribution<int> decimals(0, 22), digits(0, 17);
     Mismatches m;
     long checked = 0;
     for (int i = 0; i < 300000; ++i) {
         const double v = ((i & 1) != 0 ? -1.0 : 1.0) * std::pow(10.0, exponent(rng));
-        m.check(v, precision(rng), false);
-        m.check(v, precision(rng), true);
+        m.check(v, decimals(rng), false);
+        m.check(v, digits(rng), true);
         checked += 2;
     }
     expect_none(m, checked);
@@ -120,18 +120,21 @@ TEST(DecimalText, PowersOfTenAndTheirNeighboursAsPrintf) {
     expect_none(m, checked);
 }
 
-TEST(DecimalText, ZerosSignsAndNonFiniteValuesAsPrintf) {
+TEST(DecimalText, ZerosSignsNonFiniteValuesAndNegativePrecisionsAsPrintf) {
     Mismatches m;
     const double inf = std::numeric_limits<double>::infinity();
-    const std::vector<double> values = {0.0, -0.0, -1e-9, 1e-9, -0.0049, 0.0051, 5e-324, -5e-324,   1e300,  -1e300,
-                                        inf, -inf, 0.5,   1.5,  2.5,     -2.5,   1e15,   9.0072e15, 1.2e17, 123456.5};
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<double> values = {0.0,   -0.0,      -1e-9,  1e-9,     -0.0049, 0.0051,       5e-324, -5e-324,
+                                        1e300, -1e300,    inf,    -inf,     0.5,     1.5,          2.5,    -2.5,
+                                        1e15,  9.0072e15, 1.2e17, 123456.5, nan,     0.00123456789};
+    // a negative precision is taken as omitted (6)
     for (const double v : values) {
-        for (int precision = 0; precision <= 8; ++precision) {
+        for (int precision = -2; precision <= 8; ++precision) {
             m.check(v, precision, false);
             m.check(v, precision, true);
         }
     }
-    expect_none(m, static_cast<long>(values.size()) * 18);
+    expect_none(m, static_cast<long>(values.size()) * 22);
 }
 
 TEST(DecimalText, NoRoomIsNullNotAnOverrun) {
