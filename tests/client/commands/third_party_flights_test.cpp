@@ -237,7 +237,7 @@ SettingPair adjust_both_ways(const test::TempDir &dir, const std::string &args, 
     const std::vector<TrajectoryRow> a = read_trajectory(defaults_csv);
     const std::vector<TrajectoryRow> b = read_trajectory(changed_csv);
     EXPECT_EQ(a.size(), b.size());
-    EXPECT_GT(a.size(), 10000u);
+    EXPECT_GT(a.size(), 100000u);
     if (a.size() == b.size()) {
         p.largest_difference = largest_difference_in_std(a, b);
     }
