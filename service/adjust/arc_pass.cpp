@@ -69,7 +69,6 @@ struct Copies {
     nav::LockstepCopies ins;
     std::vector<double> step; // perturbation of copy c (unused for 0)
     std::vector<int> col;
-    nav::ImuErrors errors0; // copy 0's sensor errors (the nominal's)
 };
 
 Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const UnknownLayout &layout, bool states_only,
@@ -92,7 +91,7 @@ Copies make_copies(const nav::NavState &x0, const nav::ImuErrors &errors, const 
         step.push_back(sensor_error_step(m));
         col.push_back(layout.local_param_column(m));
     }
-    return Copies{nav::LockstepCopies(initial, copy_errors, scheme), std::move(step), std::move(col), errors};
+    return Copies{nav::LockstepCopies(initial, copy_errors, scheme), std::move(step), std::move(col)};
 }
 
 // The states of all copies at time t (interpolated between their last two states).
@@ -317,7 +316,7 @@ ArcLinearization linearize_arc(const PassContext &ctx, const Arc &arc, const Est
     Copies c = make_copies(x0, errors, layout, ctx.states_only, ctx.nominal_only, ctx.config.scheme);
     std::optional<nav::LockstepCopies> fine;
     if (coarse) {
-        fine.emplace(std::span<const nav::NavState>(&x0, 1), std::span<const nav::ImuErrors>(&c.errors0, 1),
+        fine.emplace(std::span<const nav::NavState>(&x0, 1), std::span<const nav::ImuErrors>(&errors, 1),
                      ctx.config.scheme);
     }
     const nav::LockstepCopies &nominal = fine ? *fine : c.ins; // its copy 0

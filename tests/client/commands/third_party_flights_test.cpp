@@ -211,30 +211,29 @@ void expect_same(const nlohmann::json &a, const nlohmann::json &b, double fracti
     }
 }
 
-// One flight adjusted with the defaults and with one setting changed (`changed`, its label
-// `changed_label`).
+// One flight adjusted as `args` say (its label `given_label`) and with one setting changed
+// (`changed`, its label `changed_label`).
 struct SettingPair {
-    nlohmann::json defaults, changed;
+    nlohmann::json given, changed;
     Eigen::Vector3d largest_difference = Eigen::Vector3d::Zero(); // largest_difference_in_std
 };
 
 SettingPair adjust_both_ways(const test::TempDir &dir, const std::string &args, const std::string &file,
-                             const std::string &tag, const std::string &changed, const std::string &defaults_label,
+                             const std::string &tag, const std::string &changed, const std::string &given_label,
                              const std::string &changed_label) {
     SettingPair p;
-    const std::string defaults_csv = dir.file(file + "-defaults.csv"), changed_csv = dir.file(file + "-changed.csv");
-    p.defaults = adjust_json(dir, args + " --out " + defaults_csv);
+    const std::string given_csv = dir.file(file + "-given.csv"), changed_csv = dir.file(file + "-changed.csv");
+    p.given = adjust_json(dir, args + " --out " + given_csv);
     p.changed = adjust_json(dir, args + " --out " + changed_csv + " " + changed);
-    if (p.defaults.empty() || p.changed.empty()) {
+    if (p.given.empty() || p.changed.empty()) {
         ADD_FAILURE() << "an adjustment failed (" << tag << ")";
         return p;
     }
-    print_run((tag + ", " + defaults_label).c_str(), p.defaults);
+    print_run((tag + ", " + given_label).c_str(), p.given);
     print_run((tag + ", " + changed_label).c_str(), p.changed);
-    std::printf("  mechanization %.2f s %s, %.2f s %s\n", p.defaults.at("time_s").at("mechanization").get<double>(),
-                defaults_label.c_str(), p.changed.at("time_s").at("mechanization").get<double>(),
-                changed_label.c_str());
-    const std::vector<TrajectoryRow> a = read_trajectory(defaults_csv);
+    std::printf("  mechanization %.2f s %s, %.2f s %s\n", p.given.at("time_s").at("mechanization").get<double>(),
+                given_label.c_str(), p.changed.at("time_s").at("mechanization").get<double>(), changed_label.c_str());
+    const std::vector<TrajectoryRow> a = read_trajectory(given_csv);
     const std::vector<TrajectoryRow> b = read_trajectory(changed_csv);
     EXPECT_EQ(a.size(), b.size());
     EXPECT_GT(a.size(), 100000u);
@@ -277,16 +276,16 @@ TEST(ThirdPartyFlights, DesignMatrixReuseKeepsTheSolution) {
         sim_flight_args(dir, "dev-mems-ground", "imu.txt.gz") + " --gps-week 2350 --set lever_arm_m=-0.30,0.10,-1.20";
     const SettingPair fixed =
         reuse_and_full(dir, args + " --set noise_model=fixed", "fixed", "dev-mems-ground, noise fixed");
-    ASSERT_FALSE(fixed.defaults.empty() || fixed.changed.empty());
+    ASSERT_FALSE(fixed.given.empty() || fixed.changed.empty());
     EXPECT_GT(fixed.changed.at("rejection_rounds").get<int>(), 0);
     EXPECT_LE(fixed.largest_difference.maxCoeff(), 0.05);
     // the sensor errors the least-squares stage reports (its last steps at the full design matrix)
-    expect_same(fixed.defaults.at("parameters"), fixed.changed.at("parameters"), 0.01);
+    expect_same(fixed.given.at("parameters"), fixed.changed.at("parameters"), 0.01);
 
     const SettingPair estimated = reuse_and_full(dir, args, "estimated", "dev-mems-ground, noise estimated");
-    ASSERT_FALSE(estimated.defaults.empty() || estimated.changed.empty());
+    ASSERT_FALSE(estimated.given.empty() || estimated.changed.empty());
     EXPECT_LE(estimated.largest_difference.maxCoeff(), 0.05);
-    expect_same(estimated.defaults.at("noise_model").at("components"),
+    expect_same(estimated.given.at("noise_model").at("components"),
                 estimated.changed.at("noise_model").at("components"), 0.1);
 }
 
@@ -472,9 +471,9 @@ TEST(ThirdPartyFlights, DesignCopiesInLongerStepsKeepTheSolution) {
     const SettingPair mems =
         adjust_both_ways(dir, args + " --set design_rate_hz=30", "mems", "dev-mems-ground, noise fixed",
                          "--set design_rate_hz=0", "design copies in 30-Hz steps", "design copies at every sample");
-    ASSERT_FALSE(mems.defaults.empty() || mems.changed.empty());
+    ASSERT_FALSE(mems.given.empty() || mems.changed.empty());
     EXPECT_LE(mems.largest_difference.maxCoeff(), 0.05);
-    expect_same(mems.defaults.at("parameters"), mems.changed.at("parameters"), 0.05);
+    expect_same(mems.given.at("parameters"), mems.changed.at("parameters"), 0.05);
 
     const test::CommandRun sim =
         test::run_command(dir, GEOTRAJ_EXE,
@@ -485,10 +484,10 @@ TEST(ThirdPartyFlights, DesignCopiesInLongerStepsKeepTheSolution) {
     const SettingPair fast = adjust_both_ways(
         dir, "--imu " + files + "/imu.txt --gnss " + files + "/gnss.txt --truth " + files + "/truth.nav", "fast",
         "400-Hz flight", "--set design_rate_hz=0", "design copies in 100-Hz steps", "design copies at every sample");
-    ASSERT_FALSE(fast.defaults.empty() || fast.changed.empty());
+    ASSERT_FALSE(fast.given.empty() || fast.changed.empty());
     EXPECT_LE(fast.largest_difference.maxCoeff(), 0.05);
     const auto rms = [](const nlohmann::json &j) { return j.at("truth").at("pos_rms_3d_m").get<double>(); };
-    EXPECT_NEAR(rms(fast.defaults), rms(fast.changed), 1e-4);
+    EXPECT_NEAR(rms(fast.given), rms(fast.changed), 1e-4);
 }
 
 } // namespace
