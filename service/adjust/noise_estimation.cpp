@@ -58,6 +58,33 @@ Params to_params(const NoiseModel &m) {
     return phi;
 }
 
+// One innovation's step of score()'s backward pass, observation o of D rows (ObservationShapes):
+//   u = S^-1 nu - K^T r,  M = S^-1 + K^T N K,  the DGPS factors' terms,
+//   N <- N + H^T M H - H^T (N K)^T - (N K) H,  r <- r + H^T u,
+// N's change as Y + Y^T with Y = H^T (M H / 2 - (N K)^T): one product of the state dimension.
+template <int D>
+void back_step(const Innovation &in, const Observation &o, ErrorVector &r, ErrorMatrix &N, NoiseScore &s) {
+    using Shapes = ObservationShapes<D>;
+    const int d = o.dim;
+    const typename Shapes::ByState H = o.H.topRows(d);
+    const typename Shapes::StateBy K = in.K;
+    const typename Shapes::StateBy NK = N.lazyProduct(K);
+    const typename Shapes::Square M = in.S_inv + K.transpose() * NK;
+    const typename Shapes::Vector u = in.S_inv * in.nu - K.transpose() * r;
+    for (int i = 0; i < d; ++i) {
+        const int g = variance_group(o, i);
+        if (g >= kHorizontalNotFixed) {
+            continue; // held (noise_model.hpp): not-fixed fixes, zero-velocity updates
+        }
+        s.gradient[kNoiseGroups + g] += 0.5 * in.var[i] * (u[i] * u[i] - M(i, i));
+        ++s.r_count[static_cast<std::size_t>(g)];
+    }
+    const typename Shapes::ByState Z = 0.5 * M * H - NK.transpose();
+    const ErrorMatrix Y = H.transpose().lazyProduct(Z);
+    N += Y + Y.transpose();
+    r += H.transpose() * u;
+}
+
 // ln L of the filter's innovations and its gradient in phi (noise_estimation.hpp), by one
 // backward pass over the innovations: the disturbance smoother (de Jong 1989; Koopman 1993;
 // Durbin & Koopman 2012 §4.5) in the form of the fast state smoother's recursions (Durbin &
@@ -83,23 +110,17 @@ NoiseScore score(std::vector<Node> &nodes, const FilterSettings &fs, std::vector
         for (; next > 0 && innovations[next - 1].node == k; --next) {
             const Innovation &in = innovations[next - 1];
             const Observation &o = n.obs[in.obs];
-            const int d = o.dim;
-            const auto H = o.H.topRows(d);
-            const StateByObservation NK = N * in.K;
-            const ObservationMatrix M = in.S_inv + in.K.transpose() * NK;
-            const ObservationVector u = in.S_inv * in.nu - in.K.transpose() * r;
-            for (int i = 0; i < d; ++i) {
-                const int g = variance_group(o, i);
-                if (g >= kHorizontalNotFixed) {
-                    continue; // held (noise_model.hpp): not-fixed fixes, zero-velocity updates
-                }
-                s.gradient[kNoiseGroups + g] += 0.5 * in.var[i] * (u[i] * u[i] - M(i, i));
-                ++s.r_count[static_cast<std::size_t>(g)];
+            switch (o.dim) {
+            case 3:
+                back_step<3>(in, o, r, N, s);
+                break;
+            case 6:
+                back_step<6>(in, o, r, N, s);
+                break;
+            default:
+                back_step<Eigen::Dynamic>(in, o, r, N, s);
+                break;
             }
-            // L^T N L = N - H^T (N K)^T - (N K) H + H^T K^T N K H
-            const StateByObservation HtM = H.transpose() * M;
-            N += HtM * H - H.transpose() * NK.transpose() - NK * H;
-            r += H.transpose() * u;
         }
         if (k == 0) {
             // the DGPS errors' prior at the first node is their stationary variance, q tau / 2:
@@ -131,7 +152,7 @@ NoiseScore score(std::vector<Node> &nodes, const FilterSettings &fs, std::vector
             const Eigen::Matrix3d &U = n.Q.dgps[gu - kDgpsHorizontalWalk];
             s.gradient[g] += 0.5 * fs.q[gu] * (r_dgps.dot(U * r_dgps) - U.cwiseProduct(N_dgps).sum());
         }
-        r = n.Phi.transpose() * r;
+        r = transposed_transition_product(n.Phi, r);
         N = back_propagated_information(n.Phi, N);
     }
     return s;

@@ -676,7 +676,7 @@ struct OutputWriter {
         t[0] = from.utime;
         for (std::size_t i = 0; i < m; ++i) {
             const Step &st = steps[i];
-            z[i + 1] = st.Phi * z[i];
+            z[i + 1] = transition_product(st.Phi, z[i]);
             P[i + 1] = propagated_covariance(st.Phi, P[i]);
             add_process_noise(P[i + 1], st.Q, q);
             t[i + 1] = st.end_utime;
@@ -696,7 +696,7 @@ struct OutputWriter {
         ErrorVector r = ldlt.solve(to.z_s - z[m]);
         ErrorMatrix N = ldlt.solve(ldlt.solve(P[m] - to.P_s).transpose());
         for (std::size_t i = m; i-- > 0;) {
-            r = steps[i].Phi.transpose() * r;
+            r = transposed_transition_product(steps[i].Phi, r);
             N = back_propagated_information(steps[i].Phi, N);
             const Eigen::Matrix<double, 9, kErrorStates> P_nav = P[i].topRows<9>();
             zs[i] = z[i].head<9>() + P_nav * r;

@@ -60,15 +60,16 @@ constexpr int kKept = kDgpsErrorStates - kMoved;
 
 // Throws unless Phi has the nodes' shape (transition_product in smoother_nodes.hpp).
 void require_transition_shape(const ErrorMatrix &Phi) {
-    // block by block, each compared whole: it runs at every node of every filter and smoother run
+    // block by block, each by the sum of its absolute differences from its shape's (a NaN fails
+    // it too): it runs at every node of every filter and smoother run, and sums vectorize
     const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
-    const auto zero = [](const auto &block) { return (block.array() == 0.0).all(); };
+    const auto zero = [](const auto &block) { return block.cwiseAbs().sum() == 0.0; };
     using Kept = Eigen::Matrix<double, kKept, kKept>;
     const bool shaped = zero(Phi.topRightCorner<kMoved, 3>()) && zero(Phi.block<kKept, kMoved>(kMoved, 0)) &&
-                        (Phi.block<kKept, kKept>(kMoved, kMoved).array() == Kept::Identity().array()).all() &&
+                        zero(Phi.block<kKept, kKept>(kMoved, kMoved) - Kept::Identity()) &&
                         zero(Phi.block<kKept, 3>(kMoved, kDgpsErrorStates)) &&
                         zero(Phi.bottomLeftCorner<3, kDgpsErrorStates>()) &&
-                        (Phi.bottomRightCorner<3, 3>().array() == (d * Eigen::Matrix3d::Identity()).array()).all();
+                        zero(Phi.bottomRightCorner<3, 3>() - d * Eigen::Matrix3d::Identity());
     if (!shaped) {
         throw std::logic_error("transition_product: a transition not of the error model's shape");
     }
@@ -123,6 +124,25 @@ ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
     return shaped_product(Phi, M);
 }
 
+ErrorVector transition_product(const ErrorMatrix &Phi, const ErrorVector &z) {
+    require_transition_shape(Phi);
+    ErrorVector out;
+    out.head<kMoved>().noalias() = Phi.topLeftCorner<kMoved, kDgpsErrorStates>() * z.head<kDgpsErrorStates>();
+    out.segment<kKept>(kMoved) = z.segment<kKept>(kMoved);
+    out.tail<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * z.tail<3>();
+    return out;
+}
+
+ErrorVector transposed_transition_product(const ErrorMatrix &Phi, const ErrorVector &r) {
+    require_transition_shape(Phi);
+    ErrorVector out;
+    out.head<kDgpsErrorStates>().noalias() =
+        Phi.topLeftCorner<kMoved, kDgpsErrorStates>().transpose() * r.head<kMoved>();
+    out.segment<kKept>(kMoved) += r.segment<kKept>(kMoved);
+    out.tail<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * r.tail<3>();
+    return out;
+}
+
 ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P) {
     require_transition_shape(Phi);
     // Phi P Phi^T by the blocks of Phi = [T; 0 I 0; 0 0 d I] (transition_product), for a
@@ -156,77 +176,105 @@ Eigen::Vector3d dgps_prior_variance(const NoiseDensities &q, double tau_s) {
 
 namespace {
 
+// What filter() carries from observation to observation.
+struct FilterState {
+    ErrorVector z;
+    ErrorMatrix P;
+    Eigen::Matrix<double, kErrorStates, 3> A; // the lever-arm regression's sensitivity
+    double log_likelihood = 0.0;
+};
+
+// The measurement update of one observation o (D rows) at node k: the Kalman gain
+// K = P H^T S^-1, S = H P H^T + R, z += K nu, and the Joseph form (Bucy & Joseph 1968)
+// P = (I - K H) P (I - K H)^T + K R K^T, which stays positive semi-definite for any K. Expanded
+// it is P - K (P H^T)^T - P H^T K^T + K S K^T, that is P - (B + B^T) with
+// B = K (P H^T - K S / 2)^T: one product of the state dimension, and exactly symmetric. Keeps
+// nu^T S^-1 nu in o.T and adds the innovation's ln L to f.
+template <int D>
+void update(FilterState &f, Observation &o, const FilterSettings &fs, LeverArmRegression *lever_arm,
+            std::vector<Innovation> *innovations, std::size_t k, std::size_t j) {
+    using Shapes = ObservationShapes<D>;
+    const int d = o.dim;
+    const typename Shapes::ByState H = o.H.topRows(d);
+    // nu and R's diagonal as the Innovation keeps them (of the capacity of six)
+    ObservationVector var(d);
+    for (int i = 0; i < d; ++i) {
+        var[i] = o.var[i] * fs.r[static_cast<std::size_t>(variance_group(o, i))];
+    }
+    const typename Shapes::StateBy PHt = f.P.lazyProduct(H.transpose());
+    typename Shapes::Square S = H * PHt;
+    S.diagonal() += var;
+    const ObservationVector nu = o.y.head(d) - H * f.z;
+    const Eigen::LLT<typename Shapes::Square> llt(S);
+    if (llt.info() != Eigen::Success) {
+        throw AdjustError("the smoother's innovation covariance is not positive definite");
+    }
+    o.T = nu.dot(llt.solve(nu));
+    f.log_likelihood -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + o.T);
+    const typename Shapes::StateBy K = llt.solve(PHt.transpose()).transpose();
+    f.z += K * nu;
+    if (lever_arm != nullptr) {
+        const typename Shapes::ByLever E = H * f.A + o.G.topRows(d);
+        const typename Shapes::ByLever SiE = llt.solve(E);
+        lever_arm->information += E.transpose() * SiE;
+        lever_arm->normal += SiE.transpose() * nu;
+        f.A -= K * E;
+    }
+    if (innovations != nullptr) {
+        innovations->push_back({k, j, K, llt.solve(Shapes::Square::Identity(d, d)), nu, var});
+    }
+    const typename Shapes::StateBy half = PHt - 0.5 * K * S;
+    const ErrorMatrix B = K.lazyProduct(half.transpose());
+    f.P -= B + B.transpose();
+}
+
 // filter_nodes, with the lever-arm regression when `lever_arm` is given and the innovations
 // kept when `innovations` is.
 double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegression *lever_arm,
               std::vector<Innovation> *innovations) {
-    // of an observation's capacity (ObservationMatrix)
-    using ObsByState = Eigen::Matrix<double, Eigen::Dynamic, kErrorStates, 0, 6, kErrorStates>;
-    using ObsByLever = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 6, 3>;
     if (innovations != nullptr) {
         innovations->clear();
     }
-    double log_likelihood = 0.0;
-    Eigen::Matrix<double, kErrorStates, 3> A = Eigen::Matrix<double, kErrorStates, 3>::Zero();
-    ErrorVector z = fs.prior_z;
-    ErrorMatrix P = fs.prior_P;
-    P.block<3, kErrorStates>(kDgpsErrorStates, 0).setZero();
-    P.block<kErrorStates, 3>(0, kDgpsErrorStates).setZero();
-    P.block<3, 3>(kDgpsErrorStates, kDgpsErrorStates).diagonal() = dgps_prior_variance(fs.q, fs.dgps_tau_s);
+    FilterState f;
+    f.A.setZero();
+    f.z = fs.prior_z;
+    f.P = fs.prior_P;
+    f.P.block<3, kErrorStates>(kDgpsErrorStates, 0).setZero();
+    f.P.block<kErrorStates, 3>(0, kDgpsErrorStates).setZero();
+    f.P.block<3, 3>(kDgpsErrorStates, kDgpsErrorStates).diagonal() = dgps_prior_variance(fs.q, fs.dgps_tau_s);
     for (std::size_t k = 0; k < nodes.size(); ++k) {
         Node &n = nodes[k];
         if (k > 0) {
-            z = n.Phi * z + n.shift;
-            P = propagated_covariance(n.Phi, P);
-            add_process_noise(P, n.Q, fs.q);
+            f.z = transition_product(n.Phi, f.z) + n.shift;
+            f.P = propagated_covariance(n.Phi, f.P);
+            add_process_noise(f.P, n.Q, fs.q);
             if (lever_arm != nullptr) {
-                A = n.Phi * A;
+                f.A = n.Phi * f.A;
             }
         }
-        n.z_p = z;
-        n.P_p = P;
+        n.z_p = f.z;
+        n.P_p = f.P;
         for (std::size_t j = 0; j < n.obs.size(); ++j) {
             Observation &o = n.obs[j];
             if (o.rejected || (o.zero_velocity && !fs.use_zero_velocity)) {
                 continue;
             }
-            const int d = o.dim;
-            const ObsByState H = o.H.topRows(d);
-            ObservationVector var(d);
-            for (int i = 0; i < d; ++i) {
-                var[i] = o.var[i] * fs.r[static_cast<std::size_t>(variance_group(o, i))];
+            switch (o.dim) {
+            case 3:
+                update<3>(f, o, fs, lever_arm, innovations, k, j);
+                break;
+            case 6:
+                update<6>(f, o, fs, lever_arm, innovations, k, j);
+                break;
+            default:
+                update<Eigen::Dynamic>(f, o, fs, lever_arm, innovations, k, j);
+                break;
             }
-            const StateByObservation PHt = P * H.transpose();
-            ObservationMatrix S = H * PHt;
-            S.diagonal() += var;
-            const ObservationVector nu = o.y.head(d) - H * z;
-            const Eigen::LLT<ObservationMatrix> llt(S);
-            if (llt.info() != Eigen::Success) {
-                throw AdjustError("the smoother's innovation covariance is not positive definite");
-            }
-            o.T = nu.dot(llt.solve(nu));
-            log_likelihood -= 0.5 * (2.0 * llt.matrixLLT().diagonal().array().log().sum() + o.T);
-            const StateByObservation K = llt.solve(PHt.transpose()).transpose();
-            z += K * nu;
-            if (lever_arm != nullptr) {
-                const ObsByLever E = H * A + o.G.topRows(d);
-                const ObsByLever SiE = llt.solve(E);
-                lever_arm->information += E.transpose() * SiE;
-                lever_arm->normal += SiE.transpose() * nu;
-                A -= K * E;
-            }
-            if (innovations != nullptr) {
-                innovations->push_back({k, j, K, llt.solve(ObservationMatrix::Identity(d, d)), nu, var});
-            }
-            // Joseph form: P = (I - K H) P (I - K H)^T + K R K^T, by its low rank: M = (I - K H) P
-            // = P - K (P H^T)^T, then M (I - K H)^T = M - (M H^T) K^T
-            const ErrorMatrix M = P - K * PHt.transpose();
-            P = symmetric(M - (M * H.transpose()) * K.transpose() + K * var.asDiagonal() * K.transpose());
         }
-        n.z_f = z;
-        n.P_f = P;
+        n.z_f = f.z;
+        n.P_f = f.P;
     }
-    return log_likelihood;
+    return f.log_likelihood;
 }
 
 } // namespace

@@ -86,6 +86,9 @@ ErrorMatrix symmetric(const ErrorMatrix &P);
 // so that only the first kSensorErrorStates rows are a product (the rest are M's rows, the
 // last three times d). Throws std::logic_error when Phi is not of that shape.
 ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M);
+// Phi z and Phi^T r by the same blocks (a state carried forward, a score vector back).
+ErrorVector transition_product(const ErrorMatrix &Phi, const ErrorVector &z);
+ErrorVector transposed_transition_product(const ErrorMatrix &Phi, const ErrorVector &r);
 // Phi P Phi^T by the same blocks (= (Phi (Phi P)^T)^T), symmetrized.
 ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P);
 // Phi^T N Phi by the same blocks, symmetrized: an information matrix N carried back over the
@@ -121,6 +124,19 @@ double filter_nodes(std::vector<Node> &nodes, const FilterSettings &settings);
 using ObservationVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 using ObservationMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using StateByObservation = Eigen::Matrix<double, kErrorStates, Eigen::Dynamic, 0, kErrorStates, 6>;
+// The matrices of an observation of D rows (3 or 6; Eigen::Dynamic for any other count, at most
+// six): fixed sizes where D is, so that the filter's and the backward passes' products with them
+// are unrolled, not general ones.
+constexpr int observation_capacity(int rows) { return rows == Eigen::Dynamic ? 6 : rows; }
+template <int D> struct ObservationShapes {
+    static constexpr int kMax = observation_capacity(D);
+    using ByState = Eigen::Matrix<double, D, kErrorStates, 0, kMax, kErrorStates>;
+    using StateBy = Eigen::Matrix<double, kErrorStates, D, 0, kErrorStates, kMax>;
+    using Square = Eigen::Matrix<double, D, D, 0, kMax, kMax>;
+    using Vector = Eigen::Matrix<double, D, 1, 0, kMax, 1>;
+    using ByLever = Eigen::Matrix<double, D, 3, 0, kMax, 3>;
+};
+
 struct Innovation {
     std::size_t node = 0; // nodes[node].obs[obs]
     std::size_t obs = 0;

@@ -1,13 +1,14 @@
-// The smoother's products with a node transition by its blocks (transition_product,
+// The smoother's products with a node transition by its blocks (transition_product, transposed_transition_product,
 // propagated_covariance, back_propagated_information in smoother_nodes.hpp) against the dense products, on transitions
 // of the error model itself over a turning, climbing step and over a second of them; and the refusal of a transition of
-// another shape, which the block product would get wrong.
+// another shape, which the block product would get wrong, or of one with a NaN.
 #include "service/adjust/error_dynamics.hpp"
 #include "service/adjust/smoother_nodes.hpp"
 #include "tests/adjust/model_step.hpp"
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -40,6 +41,10 @@ TEST(TransitionProduct, EqualsTheDenseProductsForTheErrorModel) {
         const ErrorMatrix P = random_covariance(7);
         const ErrorMatrix dense = Phi * P * Phi.transpose();
         EXPECT_LE((transition_product(Phi, P) - Phi * P).norm(), 1e-13 * (Phi * P).norm());
+        const ErrorVector z = P.col(3); // any vector
+        EXPECT_LE((transition_product(Phi, z) - Phi * z).norm(), 1e-13 * (Phi * z).norm());
+        const ErrorMatrix Phi_t = Phi.transpose();
+        EXPECT_LE((transposed_transition_product(Phi, z) - Phi_t * z).norm(), 1e-13 * (Phi_t * z).norm());
         EXPECT_LE((propagated_covariance(Phi, P) - dense).norm(), 1e-13 * dense.norm());
         EXPECT_EQ(propagated_covariance(Phi, P), propagated_covariance(Phi, P).transpose());
         const ErrorMatrix back = Phi.transpose() * P * Phi; // P as an information matrix
@@ -53,10 +58,15 @@ TEST(TransitionProduct, RefusesATransitionOfAnotherShape) {
     ErrorMatrix scale_drift = model_step(); // a scale factor that moved with a bias
     scale_drift(kDrivenStates, kSensorErrorStates) = 1e-6;
     EXPECT_THROW(transition_product(scale_drift, P), std::logic_error);
+    EXPECT_THROW(transition_product(scale_drift, ErrorVector(P.col(0))), std::logic_error);
+    EXPECT_THROW(transposed_transition_product(scale_drift, ErrorVector(P.col(0))), std::logic_error);
     ErrorMatrix dgps_coupled = model_step(); // a DGPS error that drove the position
     dgps_coupled(0, kDgpsErrorStates) = 0.1;
     EXPECT_THROW(propagated_covariance(dgps_coupled, P), std::logic_error);
     EXPECT_THROW(back_propagated_information(dgps_coupled, P), std::logic_error);
+    ErrorMatrix not_a_number = model_step(); // a bias's row where the transition keeps it
+    not_a_number(kSensorErrorStates, kSensorErrorStates) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(propagated_covariance(not_a_number, P), std::logic_error);
 }
 
 } // namespace
