@@ -1,5 +1,6 @@
 #include "service/adjust/error_dynamics.hpp"
 
+#include "service/adjust/column_product.hpp"
 #include "service/nav/attitude.hpp"
 
 #include <array>
@@ -38,8 +39,10 @@ ErrorTransition error_transition(const NominalStep &s, double dgps_tau_s) {
     constexpr int kNav = kSensorErrorStates;
     using NavRows = Eigen::Matrix<double, kNav, kDgpsErrorStates>;
     const NavRows F1 = Fh.topLeftCorner<kNav, kDgpsErrorStates>();
-    const NavRows F2 = Fh.topLeftCorner<kNav, kNav>() * F1;
-    const NavRows F3 = Fh.topLeftCorner<kNav, kNav>() * F2;
+    const Eigen::Matrix<double, kNav, kNav> F_nn = Fh.topLeftCorner<kNav, kNav>();
+    NavRows F2, F3;
+    column_product(F_nn, F1, F2);
+    column_product(F_nn, F2, F3);
     // Phi(u h) = exp(F u h) to third order in its power series (Groves 2013 eq. 3.33 carried one term further), the
     // DGPS errors' decay exactly
     auto transition_at = [&](double u) {
@@ -61,7 +64,10 @@ ErrorTransition error_transition(const NominalStep &s, double dgps_tau_s) {
         const Eigen::Matrix<double, kDrivenStates, 3> end = t.Phi.block<kDrivenStates, 3>(0, r);
         const Eigen::Matrix<double, kDrivenStates, 3> mid = Phi_half.block<kDrivenStates, 3>(0, r);
         DrivenMatrix &Q = t.Q.imu[static_cast<std::size_t>(g)];
-        Q.noalias() = (s.h_s / 6.0) * (end * end.transpose() + 4.0 * mid * mid.transpose());
+        DrivenMatrix at_mid;
+        column_product(end, end.transpose(), Q);
+        column_product(mid, mid.transpose(), at_mid);
+        Q = (s.h_s / 6.0) * (Q + 4.0 * at_mid);
         Q.block<3, 3>(r, r).diagonal().array() += s.h_s / 6.0;
     }
     // The DGPS error walks drive their own states, which decay and couple to nothing: int_0^h exp(-2 s / tau) ds.

@@ -1,6 +1,7 @@
 #include "service/adjust/smoother.hpp"
 
 #include "service/adjust/adjust_error.hpp"
+#include "service/adjust/column_product.hpp"
 #include "service/adjust/noise_estimation.hpp"
 #include "service/adjust/parallel_for.hpp"
 #include "service/adjust/process_noise.hpp"
@@ -504,20 +505,28 @@ struct NodeBuilder {
         constexpr int kNav = kSensorErrorStates, kBias = kDrivenStates - kNav;
         const auto N = st.Phi.topLeftCorner<kNav, kNav>();
         const auto B = st.Phi.block<kNav, kBias>(0, kNav);
-        const Eigen::Matrix<double, kNav, kDgpsErrorStates> nav =
-            N * Phi.topLeftCorner<kNav, kDgpsErrorStates>() + st.Phi.topLeftCorner<kNav, kDgpsErrorStates>();
-        Phi.topLeftCorner<kNav, kDgpsErrorStates>() = nav;
+        const Eigen::Matrix<double, kNav, kNav> N_s = N;
+        Eigen::Matrix<double, kNav, kDgpsErrorStates> nav;
+        column_product(N_s, Phi.topLeftCorner<kNav, kDgpsErrorStates>(), nav);
+        Phi.topLeftCorner<kNav, kDgpsErrorStates>() = nav + st.Phi.topLeftCorner<kNav, kDgpsErrorStates>();
         Phi.topLeftCorner<kNav, kNav>() -= N; // the sum above added N itself to the first block
         const double d = st.Phi(kDgpsErrorStates, kDgpsErrorStates);
         Phi.bottomRightCorner<3, 3>() *= d;
         // q <- A q A^T + q_s with A = [N B; 0 I] on the 15 driven states, q = [q11 q12; q21 q22]:
         // X = N q11 + B q21 and Y = N q12 + B q22 give A q A^T = [X N^T + Y B^T, Y; Y^T, q22]
+        const Eigen::Matrix<double, kNav, kBias> B_s = B;
         auto propagate = [&](DrivenMatrix &q, const DrivenMatrix &q_s) {
-            const Eigen::Matrix<double, kNav, kNav> X =
-                N * q.topLeftCorner<kNav, kNav>() + B * q.bottomLeftCorner<kBias, kNav>();
-            const Eigen::Matrix<double, kNav, kBias> Y =
-                N * q.topRightCorner<kNav, kBias>() + B * q.bottomRightCorner<kBias, kBias>();
-            q.topLeftCorner<kNav, kNav>() = X * N.transpose() + Y * B.transpose();
+            Eigen::Matrix<double, kNav, kNav> X, X_b, top;
+            Eigen::Matrix<double, kNav, kBias> Y, Y_b;
+            column_product(N_s, q.topLeftCorner<kNav, kNav>(), X);
+            column_product(B_s, q.bottomLeftCorner<kBias, kNav>(), X_b);
+            X += X_b;
+            column_product(N_s, q.topRightCorner<kNav, kBias>(), Y);
+            column_product(B_s, q.bottomRightCorner<kBias, kBias>(), Y_b);
+            Y += Y_b;
+            column_product(X, N_s.transpose(), top);
+            column_product(Y, B_s.transpose(), X_b);
+            q.topLeftCorner<kNav, kNav>() = top + X_b;
             q.topRightCorner<kNav, kBias>() = Y;
             q.bottomLeftCorner<kBias, kNav>() = Y.transpose();
             q += q_s;
@@ -526,8 +535,9 @@ struct NodeBuilder {
         // A q A^T = N q11 N^T
         for (const int g : {kVrw, kArw}) {
             DrivenMatrix &q = Q.imu[static_cast<std::size_t>(g)];
-            const Eigen::Matrix<double, kNav, kNav> X = N * q.topLeftCorner<kNav, kNav>();
-            q.topLeftCorner<kNav, kNav>() = X * N.transpose();
+            Eigen::Matrix<double, kNav, kNav> X;
+            column_product(N_s, q.topLeftCorner<kNav, kNav>(), X);
+            column_product(X, N_s.transpose(), q.topLeftCorner<kNav, kNav>());
             q += st.Q.imu[static_cast<std::size_t>(g)];
         }
         for (const int g : {kAccelBiasWalk, kGyroBiasWalk}) {

@@ -1,6 +1,7 @@
 #include "service/adjust/smoother_nodes.hpp"
 
 #include "service/adjust/adjust_error.hpp"
+#include "service/adjust/column_product.hpp"
 #include "service/adjust/statistics.hpp"
 
 #include <Eigen/Cholesky>
@@ -78,7 +79,7 @@ void require_transition_shape(const ErrorMatrix &Phi) {
 // Phi M by the blocks of a Phi of the nodes' shape (not checked here).
 ErrorMatrix shaped_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
     ErrorMatrix out;
-    out.topRows<kMoved>().noalias() = Phi.topLeftCorner<kMoved, kDgpsErrorStates>() * M.topRows<kDgpsErrorStates>();
+    column_product(Phi.topLeftCorner<kMoved, kDgpsErrorStates>(), M.topRows<kDgpsErrorStates>(), out.topRows<kMoved>());
     out.middleRows<kKept>(kMoved) = M.middleRows<kKept>(kMoved);
     out.bottomRows<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * M.bottomRows<3>();
     return out;
@@ -103,12 +104,13 @@ ErrorMatrix back_propagated_information(const ErrorMatrix &Phi, const ErrorMatri
     const auto T = Phi.topLeftCorner<kMoved, kDgpsErrorStates>();
     const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
     Eigen::Matrix<double, kErrorStates, kDgpsErrorStates> Y;
-    Y.noalias() = N.leftCols<kMoved>() * T;
+    column_product(N.leftCols<kMoved>(), T, Y);
     Y.rightCols<kKept>() += N.middleCols<kKept>(kMoved);
     ErrorMatrix out;
     // Phi^T Y: T^T times Y's navigation rows, plus Y's own rows where Phi keeps them
     BeforeDgpsBlock top;
-    top.noalias() = T.transpose() * Y.topRows<kMoved>();
+    const Eigen::Matrix<double, kDgpsErrorStates, kMoved> T_t = T.transpose();
+    column_product(T_t, Y.topRows<kMoved>(), top);
     top.bottomRows<kKept>() += Y.middleRows<kKept>(kMoved);
     out.topLeftCorner<kDgpsErrorStates, kDgpsErrorStates>() = 0.5 * (top + top.transpose());
     // the DGPS errors' rows: d times Y's; their columns by symmetry
@@ -151,9 +153,10 @@ ErrorMatrix propagated_covariance(const ErrorMatrix &Phi, const ErrorMatrix &P) 
     const auto T = Phi.topLeftCorner<kMoved, kDgpsErrorStates>();
     const double d = Phi(kDgpsErrorStates, kDgpsErrorStates);
     NavigationColumns X;
-    X.noalias() = P.leftCols<kDgpsErrorStates>() * T.transpose();
+    column_product(P.leftCols<kDgpsErrorStates>(), T.transpose(), X);
     ErrorMatrix out;
-    const Eigen::Matrix<double, kMoved, kMoved> nn = T * X.topRows<kDgpsErrorStates>();
+    Eigen::Matrix<double, kMoved, kMoved> nn;
+    column_product(T, X.topRows<kDgpsErrorStates>(), nn);
     out.topLeftCorner<kMoved, kMoved>() = 0.5 * (nn + nn.transpose());
     out.block<kKept, kMoved>(kMoved, 0) = X.middleRows<kKept>(kMoved);
     out.bottomLeftCorner<3, kMoved>() = d * X.bottomRows<3>();
