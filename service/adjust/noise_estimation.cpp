@@ -69,7 +69,7 @@ void back_step(const Innovation &in, const Observation &o, ErrorVector &r, Error
     const typename Shapes::ByState H = o.H.topRows(d);
     const typename Shapes::StateBy K = in.K;
     const typename Shapes::StateBy NK = N.lazyProduct(K);
-    const typename Shapes::Square M = in.S_inv + K.transpose() * NK;
+    const typename Shapes::Square M = in.S_inv + K.transpose().lazyProduct(NK);
     const typename Shapes::Vector u = in.S_inv * in.nu - K.transpose() * r;
     for (int i = 0; i < d; ++i) {
         const int g = variance_group(o, i);
@@ -79,7 +79,7 @@ void back_step(const Innovation &in, const Observation &o, ErrorVector &r, Error
         s.gradient[kNoiseGroups + g] += 0.5 * in.var[i] * (u[i] * u[i] - M(i, i));
         ++s.r_count[static_cast<std::size_t>(g)];
     }
-    const typename Shapes::ByState Z = 0.5 * M * H - NK.transpose();
+    const typename Shapes::ByState Z = 0.5 * M.lazyProduct(H) - NK.transpose();
     const ErrorMatrix Y = H.transpose().lazyProduct(Z);
     N += Y + Y.transpose();
     r += H.transpose() * u;

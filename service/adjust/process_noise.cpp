@@ -1,5 +1,6 @@
 #include "service/adjust/process_noise.hpp"
 
+#include "service/adjust/column_product.hpp"
 #include "service/nav/attitude.hpp"
 
 #include <cmath>
@@ -36,9 +37,16 @@ std::vector<Matrix9d> propagate_process_noise(const std::vector<NoiseSample> &sa
             F.block<3, 3>(3, 9) = s.C_bn;
             F.block<3, 3>(6, 12) = s.C_bn;
             const Matrix15d Fh = F * h;
-            const Matrix15d Phi = Matrix15d::Identity() + Fh + 0.5 * Fh * Fh;
-            const Matrix15d Qd = 0.5 * h * (Phi * Q * Phi.transpose() + Q);
-            P = Phi * P * Phi.transpose() + Qd;
+            Matrix15d Fh2, PhiQ, PhiQPhi, PhiP;
+            column_product(Fh, Fh, Fh2);
+            const Matrix15d Phi = Matrix15d::Identity() + Fh + 0.5 * Fh2;
+            const Matrix15d Phi_t = Phi.transpose();
+            column_product(Phi, Q, PhiQ);
+            column_product(PhiQ, Phi_t, PhiQPhi);
+            const Matrix15d Qd = 0.5 * h * (PhiQPhi + Q);
+            column_product(Phi, P, PhiP);
+            column_product(PhiP, Phi_t, P);
+            P += Qd;
             P.block<3, 3>(0, 0).diagonal().array() += samples[j].bridged_pos_var_m2;
             P.block<3, 3>(3, 3).diagonal().array() += samples[j].bridged_vel_var_m2ps2;
             P.block<3, 3>(6, 6).diagonal().array() += samples[j].bridged_att_var_rad2;

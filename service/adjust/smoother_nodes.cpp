@@ -205,7 +205,7 @@ void update(FilterState &f, Observation &o, const FilterSettings &fs, LeverArmRe
         var[i] = o.var[i] * fs.r[static_cast<std::size_t>(variance_group(o, i))];
     }
     const typename Shapes::StateBy PHt = f.P.lazyProduct(H.transpose());
-    typename Shapes::Square S = H * PHt;
+    typename Shapes::Square S = H.lazyProduct(PHt);
     S.diagonal() += var;
     const ObservationVector nu = o.y.head(d) - H * f.z;
     const Eigen::LLT<typename Shapes::Square> llt(S);
@@ -226,7 +226,7 @@ void update(FilterState &f, Observation &o, const FilterSettings &fs, LeverArmRe
     if (innovations != nullptr) {
         innovations->push_back({k, j, K, llt.solve(Shapes::Square::Identity(d, d)), nu, var});
     }
-    const typename Shapes::StateBy half = PHt - 0.5 * K * S;
+    const typename Shapes::StateBy half = PHt - 0.5 * K.lazyProduct(S);
     const ErrorMatrix B = K.lazyProduct(half.transpose());
     f.P -= B + B.transpose();
 }
