@@ -558,7 +558,13 @@ struct NodeBuilder {
         n.shift = w.shift.cwiseQuotient(state_units());
         if (w.kind == NodeKind::Step) {
             n.Phi = Phi;
-            n.Q = Q;
+            // symmetric to the last bit (the products of step() are so only to rounding), so that
+            // the filter's covariances, which add it, are too
+            for (std::size_t g = 0; g < Q.imu.size(); ++g) {
+                n.Q.imu[g] = 0.5 * (Q.imu[g] + Q.imu[g].transpose());
+            }
+            n.Q.dgps = Q.dgps; // diagonal
+            n.Q.fixed = 0.5 * (Q.fixed + Q.fixed.transpose());
         } else if (w.kind == NodeKind::Break) {
             // the vehicle moved unobserved: fresh navigation states, the biases walk on
             n.Phi.topLeftCorner<9, 9>().setZero();

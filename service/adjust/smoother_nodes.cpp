@@ -140,7 +140,7 @@ ErrorVector transposed_transition_product(const ErrorMatrix &Phi, const ErrorVec
     ErrorVector out;
     out.head<kDgpsErrorStates>().noalias() =
         Phi.topLeftCorner<kMoved, kDgpsErrorStates>().transpose() * r.head<kMoved>();
-    out.segment<kKept>(kMoved) += r.segment<kKept>(kMoved);
+    out.segment<kKept>(kMoved) += r.segment<kKept>(kMoved); // the kept rows' own share (Phi's identity rows)
     out.tail<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * r.tail<3>();
     return out;
 }
@@ -189,10 +189,11 @@ struct FilterState {
 
 // The measurement update of one observation o (D rows) at node k: the Kalman gain
 // K = P H^T S^-1, S = H P H^T + R, z += K nu, and the Joseph form (Bucy & Joseph 1968)
-// P = (I - K H) P (I - K H)^T + K R K^T, which stays positive semi-definite for any K. Expanded
-// it is P - K (P H^T)^T - P H^T K^T + K S K^T, that is P - (B + B^T) with
-// B = K (P H^T - K S / 2)^T: one product of the state dimension, and exactly symmetric. Keeps
-// nu^T S^-1 nu in o.T and adds the innovation's ln L to f.
+// P = (I - K H) P (I - K H)^T + K R K^T, positive semi-definite for any gain (the form a filter
+// takes for its robustness to a gain off by rounding). Expanded it is
+// P - K (P H^T)^T - P H^T K^T + K S K^T, that is P - (B + B^T) with B = K (P H^T - K S / 2)^T:
+// one product of the state dimension, and a change that is exactly symmetric (P stays as
+// symmetric as it came). Keeps nu^T S^-1 nu in o.T and adds the innovation's ln L to f.
 template <int D>
 void update(FilterState &f, Observation &o, const FilterSettings &fs, LeverArmRegression *lever_arm,
             std::vector<Innovation> *innovations, std::size_t k, std::size_t j) {

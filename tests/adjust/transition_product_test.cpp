@@ -67,6 +67,10 @@ TEST(TransitionProduct, RefusesATransitionOfAnotherShape) {
     ErrorMatrix not_a_number = model_step(); // a bias's row where the transition keeps it
     not_a_number(kSensorErrorStates, kSensorErrorStates) = std::numeric_limits<double>::quiet_NaN();
     EXPECT_THROW(propagated_covariance(not_a_number, P), std::logic_error);
+    ErrorMatrix infinite = model_step(); // infinities of both signs where the transition has zeros
+    infinite(kSensorErrorStates, 0) = std::numeric_limits<double>::infinity();
+    infinite(kSensorErrorStates, 1) = -std::numeric_limits<double>::infinity();
+    EXPECT_THROW(propagated_covariance(infinite, P), std::logic_error);
 }
 
 } // namespace
