@@ -110,17 +110,7 @@ NoiseScore score(std::vector<Node> &nodes, const FilterSettings &fs, std::vector
         for (; next > 0 && innovations[next - 1].node == k; --next) {
             const Innovation &in = innovations[next - 1];
             const Observation &o = n.obs[in.obs];
-            switch (o.dim) {
-            case 3:
-                back_step<3>(in, o, r, N, s);
-                break;
-            case 6:
-                back_step<6>(in, o, r, N, s);
-                break;
-            default:
-                back_step<Eigen::Dynamic>(in, o, r, N, s);
-                break;
-            }
+            with_observation_shape(o.dim, [&](auto rows) { back_step<decltype(rows)::value>(in, o, r, N, s); });
         }
         if (k == 0) {
             // the DGPS errors' prior at the first node is their stationary variance, q tau / 2:

@@ -503,29 +503,27 @@ struct NodeBuilder {
         // With Phi_s = [N B S; 0 I 0; 0 0 d I] (N 9 x 9, B 9 x 6 on the biases, S 9 x 6 on the
         // scale factors) Phi's navigation rows become N Phi_nav + [0 B S 0].
         constexpr int kNav = kSensorErrorStates, kBias = kDrivenStates - kNav;
-        const auto N = st.Phi.topLeftCorner<kNav, kNav>();
-        const auto B = st.Phi.block<kNav, kBias>(0, kNav);
-        const Eigen::Matrix<double, kNav, kNav> N_s = N;
+        const Eigen::Matrix<double, kNav, kNav> N = st.Phi.topLeftCorner<kNav, kNav>();
+        const Eigen::Matrix<double, kNav, kBias> B = st.Phi.block<kNav, kBias>(0, kNav);
         Eigen::Matrix<double, kNav, kDgpsErrorStates> nav;
-        column_product(N_s, Phi.topLeftCorner<kNav, kDgpsErrorStates>(), nav);
+        column_product(N, Phi.topLeftCorner<kNav, kDgpsErrorStates>(), nav);
         Phi.topLeftCorner<kNav, kDgpsErrorStates>() = nav + st.Phi.topLeftCorner<kNav, kDgpsErrorStates>();
         Phi.topLeftCorner<kNav, kNav>() -= N; // the sum above added N itself to the first block
         const double d = st.Phi(kDgpsErrorStates, kDgpsErrorStates);
         Phi.bottomRightCorner<3, 3>() *= d;
         // q <- A q A^T + q_s with A = [N B; 0 I] on the 15 driven states, q = [q11 q12; q21 q22]:
         // X = N q11 + B q21 and Y = N q12 + B q22 give A q A^T = [X N^T + Y B^T, Y; Y^T, q22]
-        const Eigen::Matrix<double, kNav, kBias> B_s = B;
         auto propagate = [&](DrivenMatrix &q, const DrivenMatrix &q_s) {
             Eigen::Matrix<double, kNav, kNav> X, X_b, top;
             Eigen::Matrix<double, kNav, kBias> Y, Y_b;
-            column_product(N_s, q.topLeftCorner<kNav, kNav>(), X);
-            column_product(B_s, q.bottomLeftCorner<kBias, kNav>(), X_b);
+            column_product(N, q.topLeftCorner<kNav, kNav>(), X);
+            column_product(B, q.bottomLeftCorner<kBias, kNav>(), X_b);
             X += X_b;
-            column_product(N_s, q.topRightCorner<kNav, kBias>(), Y);
-            column_product(B_s, q.bottomRightCorner<kBias, kBias>(), Y_b);
+            column_product(N, q.topRightCorner<kNav, kBias>(), Y);
+            column_product(B, q.bottomRightCorner<kBias, kBias>(), Y_b);
             Y += Y_b;
-            column_product(X, N_s.transpose(), top);
-            column_product(Y, B_s.transpose(), X_b);
+            column_product(X, N.transpose(), top);
+            column_product(Y, B.transpose(), X_b);
             q.topLeftCorner<kNav, kNav>() = top + X_b;
             q.topRightCorner<kNav, kBias>() = Y;
             q.bottomLeftCorner<kBias, kNav>() = Y.transpose();
@@ -536,8 +534,8 @@ struct NodeBuilder {
         for (const int g : {kVrw, kArw}) {
             DrivenMatrix &q = Q.imu[static_cast<std::size_t>(g)];
             Eigen::Matrix<double, kNav, kNav> X;
-            column_product(N_s, q.topLeftCorner<kNav, kNav>(), X);
-            column_product(X, N_s.transpose(), q.topLeftCorner<kNav, kNav>());
+            column_product(N, q.topLeftCorner<kNav, kNav>(), X);
+            column_product(X, N.transpose(), q.topLeftCorner<kNav, kNav>());
             q += st.Q.imu[static_cast<std::size_t>(g)];
         }
         for (const int g : {kAccelBiasWalk, kGyroBiasWalk}) {

@@ -76,12 +76,14 @@ void require_transition_shape(const ErrorMatrix &Phi) {
     }
 }
 
-// Phi M by the blocks of a Phi of the nodes' shape (not checked here).
-ErrorMatrix shaped_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
-    ErrorMatrix out;
-    column_product(Phi.topLeftCorner<kMoved, kDgpsErrorStates>(), M.topRows<kDgpsErrorStates>(), out.topRows<kMoved>());
-    out.middleRows<kKept>(kMoved) = M.middleRows<kKept>(kMoved);
-    out.bottomRows<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * M.bottomRows<3>();
+// Phi M by the blocks of a Phi of the nodes' shape (not checked here), M a matrix or a vector of
+// the states.
+template <typename Matrix> Matrix shaped_product(const ErrorMatrix &Phi, const Matrix &M) {
+    Matrix out;
+    column_product(Phi.topLeftCorner<kMoved, kDgpsErrorStates>(), M.template topRows<kDgpsErrorStates>(),
+                   out.template topRows<kMoved>());
+    out.template middleRows<kKept>(kMoved) = M.template middleRows<kKept>(kMoved);
+    out.template bottomRows<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * M.template bottomRows<3>();
     return out;
 }
 
@@ -128,11 +130,7 @@ ErrorMatrix transition_product(const ErrorMatrix &Phi, const ErrorMatrix &M) {
 
 ErrorVector transition_product(const ErrorMatrix &Phi, const ErrorVector &z) {
     require_transition_shape(Phi);
-    ErrorVector out;
-    out.head<kMoved>().noalias() = Phi.topLeftCorner<kMoved, kDgpsErrorStates>() * z.head<kDgpsErrorStates>();
-    out.segment<kKept>(kMoved) = z.segment<kKept>(kMoved);
-    out.tail<3>() = Phi(kDgpsErrorStates, kDgpsErrorStates) * z.tail<3>();
-    return out;
+    return shaped_product(Phi, z);
 }
 
 ErrorVector transposed_transition_product(const ErrorMatrix &Phi, const ErrorVector &r) {
@@ -263,17 +261,8 @@ double filter(std::vector<Node> &nodes, const FilterSettings &fs, LeverArmRegres
             if (o.rejected || (o.zero_velocity && !fs.use_zero_velocity)) {
                 continue;
             }
-            switch (o.dim) {
-            case 3:
-                update<3>(f, o, fs, lever_arm, innovations, k, j);
-                break;
-            case 6:
-                update<6>(f, o, fs, lever_arm, innovations, k, j);
-                break;
-            default:
-                update<Eigen::Dynamic>(f, o, fs, lever_arm, innovations, k, j);
-                break;
-            }
+            with_observation_shape(
+                o.dim, [&](auto rows) { update<decltype(rows)::value>(f, o, fs, lever_arm, innovations, k, j); });
         }
         n.z_f = f.z;
         n.P_f = f.P;

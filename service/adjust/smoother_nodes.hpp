@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace geotraj::adjust {
@@ -136,6 +137,22 @@ template <int D> struct ObservationShapes {
     using Vector = Eigen::Matrix<double, D, 1, 0, kMax, 1>;
     using ByLever = Eigen::Matrix<double, D, 3, 0, kMax, 3>;
 };
+// Calls f(std::integral_constant<int, D>{}) with D = rows for the row counts of a fixed shape
+// (3: a position, or a velocity at rest; 6: position and velocity, or velocity and rate at rest),
+// Eigen::Dynamic for any other.
+template <typename F> void with_observation_shape(int rows, F &&f) {
+    switch (rows) {
+    case 3:
+        f(std::integral_constant<int, 3>{});
+        break;
+    case 6:
+        f(std::integral_constant<int, 6>{});
+        break;
+    default:
+        f(std::integral_constant<int, Eigen::Dynamic>{});
+        break;
+    }
+}
 
 struct Innovation {
     std::size_t node = 0; // nodes[node].obs[obs]
